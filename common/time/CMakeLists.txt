@@ -1,0 +1,1 @@
+tp_library(tp_time SOURCES clock.cpp)

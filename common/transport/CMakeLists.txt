@@ -1,0 +1,1 @@
+tp_library(tp_transport SOURCES messages.cpp reliable.cpp)

@@ -1,0 +1,1 @@
+# link model library (filled in by the link work)

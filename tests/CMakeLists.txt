@@ -1,0 +1,2 @@
+# Unit tests mirror the source folders; integration tests run the real executables.
+add_subdirectory(common)
