@@ -1,1 +1,6 @@
-add_subdirectory(app)
+# Algorithm libraries depend on common only; app wires in dds (ARCHITECTURE.md §2).
+foreach(dir world contact filter master trajectory cmdgen supervisor app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,1 +1,5 @@
-add_subdirectory(app)
+foreach(dir sim control interpreter safety app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

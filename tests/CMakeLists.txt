@@ -1,2 +1,7 @@
 # Unit tests mirror the source folders; integration tests run the real executables.
 add_subdirectory(common)
+foreach(dir robot lang link dds world station workcell integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
