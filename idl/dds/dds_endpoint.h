@@ -1,0 +1,60 @@
+#pragma once
+// Fast DDS adapter of transport::Endpoint. Fast DDS headers stay in the .cpp (pimpl).
+
+#include "common/transport/transport.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace teleprog::dds {
+
+struct EndpointOptions {
+  int domain_id = 0;
+  std::string participant_name = "teleprog";
+  /// Fast DDS XML profiles file (configs/dds/*.xml) holding the participant profile
+  /// `participant_profile` and the data writer/reader profiles `teleprog_writer`/`teleprog_reader`.
+  std::string profiles_file;
+  std::string participant_profile = "teleprog_participant";
+  std::vector<transport::Topic> publish;
+  std::vector<transport::Topic> subscribe;
+  /// When set, every received message is handed here on the DDS listener thread instead of being
+  /// queued for take(); used by the link emulator to stamp arrivals without delay.
+  std::function<void(transport::Message&&)> on_message;
+};
+
+/// Topics each role publishes and subscribes (ARCHITECTURE.md §1).
+std::vector<transport::Topic> topics_of(transport::Direction direction);
+
+/// One DDS participant on one domain with a writer per published topic and a reader per
+/// subscribed topic (reliable, transient-local, as the XML profile says).
+class DdsEndpoint final : public transport::Endpoint {
+ public:
+  /// @throws std::runtime_error naming the domain, profile file and what failed.
+  explicit DdsEndpoint(EndpointOptions options);
+  ~DdsEndpoint() override;
+  DdsEndpoint(const DdsEndpoint&) = delete;
+  DdsEndpoint& operator=(const DdsEndpoint&) = delete;
+
+  /// Publishes on the message's topic; false (and a log line) if this endpoint does not publish
+  /// that topic or the write failed.
+  bool publish(const transport::Message& message) override;
+  std::vector<transport::Message> take() override;
+
+  /// Waits until every writer has a matched reader and every reader a matched writer (link
+  /// statistics excepted: only the emulator publishes them), or timeout.
+  bool wait_for_peers(double timeout_s) const;
+  /// Count of messages received that failed validation (bounds, enums) and were dropped.
+  std::uint64_t rejected_messages() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Exact CDR-serialised size in bytes (including the 4-byte encapsulation) of a message, as the
+/// link model charges it against the bandwidth.
+std::size_t serialized_size(const transport::Message& message);
+
+}  // namespace teleprog::dds
