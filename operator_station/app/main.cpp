@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--retransmit-timeout", check.retransmit_timeout_s,
                  "Resend an unacknowledged stream after this many seconds")
       ->check(CLI::PositiveNumber);
-  app.add_option("--peer-timeout", peer_timeout_s, "Give up if the link emulator is not found in this time")
+  app.add_option("--peer-timeout", peer_timeout_s,
+                 "Give up if the emulator and the workcell are not reachable within this time")
       ->check(CLI::PositiveNumber);
   app.add_option("--received-csv", received_csv, "Write every received message (topic, seq, times) here");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
@@ -63,6 +64,22 @@ int main(int argc, char** argv) {
       tp::log::error("no link emulator on domain {} after {} s", domain, peer_timeout_s);
       return 1;
     }
+    // The first workcell state through the link proves the whole path (both emulator sides
+    // matched), so no ping is held back by DDS discovery and every delay measured is the link's.
+    bool path_up = false;
+    while (!path_up && !tp::runtime::stop_requested() && clock.now_s() - start_s < peer_timeout_s) {
+      for (const auto& message : endpoint.take()) {
+        arrivals.record(message, clock.now_s());
+        path_up = path_up || std::holds_alternative<tp::transport::WorkcellState>(message);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (!path_up) {
+      tp::log::error("no workcell state through the link after {} s: is remote_workcell running?",
+                     peer_timeout_s);
+      return 1;
+    }
+    tp::log::info("link up after {:.3f} s", clock.now_s() - start_s);
     while (!tp::runtime::stop_requested() && !link_check.done()) {
       const double now_s = clock.now_s();
       if (duration_s > 0 && now_s - start_s >= duration_s) break;
@@ -77,7 +94,7 @@ int main(int argc, char** argv) {
           std::fflush(stdout);
         }
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     const auto& rtts = link_check.round_trips_s();
     if (!rtts.empty()) {

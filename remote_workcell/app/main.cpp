@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   double state_rate_hz = 2.0;
   std::string received_csv;
   std::string log_level = "info";
+  double peer_timeout_s = 30.0;
+  app.add_option("--peer-timeout", peer_timeout_s, "Wait this long for the link emulator before serving")
+      ->check(CLI::PositiveNumber);
   app.add_option("--domain", domain, "DDS domain of the workcell side (B)")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile, "Fast DDS XML profiles (default: loopback only)");
   app.add_option("--duration", duration_s, "Stop after this many seconds (0: until SIGINT/SIGTERM)")
@@ -50,6 +53,11 @@ int main(int argc, char** argv) {
     tp::workcell::LinkResponder responder(1.0 / state_rate_hz);
     tp::transport::ArrivalLog arrivals;
     const double start_s = clock.now_s();
+    tp::log::info("domain {}: waiting for the link emulator", domain);
+    // Publishing before the emulator matched would hand it our history late (transient-local).
+    if (!endpoint.wait_for_peers(peer_timeout_s)) {
+      tp::log::warn("no link emulator on domain {} after {} s; serving anyway", domain, peer_timeout_s);
+    }
     tp::log::info("domain {}: serving", domain);
     while (!tp::runtime::stop_requested()) {
       const double now_s = clock.now_s();
@@ -60,7 +68,7 @@ int main(int argc, char** argv) {
         for (const auto& reply : responder.on_message(message, received_s)) endpoint.publish(reply);
       }
       for (const auto& message : responder.step(now_s)) endpoint.publish(message);
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     tp::log::info("stopping: {} pings answered", responder.pings_answered());
     if (!received_csv.empty()) arrivals.write_csv(received_csv);
