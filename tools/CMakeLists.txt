@@ -1,1 +1,2 @@
 add_subdirectory(teleprog)
+add_subdirectory(link_bench)

@@ -59,6 +59,9 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <!-- Payloads are allocated at their real size: the IDL maxima (a stream of 128 commands)
+           are far above what a history slot usually holds. -->
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
         <resourceLimitsQos>
@@ -74,6 +77,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
         <resourceLimitsQos>

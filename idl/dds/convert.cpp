@@ -7,11 +7,11 @@ namespace teleprog::dds {
 namespace {
 
 // Bounds of idl/teleprog.idl (fastddsgen 2.3 does not enforce them).
-constexpr std::size_t kMaxScalars = 16;
-constexpr std::size_t kMaxArgs = 32;
-constexpr std::size_t kMaxGroups = 8;
-constexpr std::size_t kMaxCommands = 1024;
-constexpr std::size_t kMaxObjects = 256;
+constexpr std::size_t kMaxScalars = 6;
+constexpr std::size_t kMaxArgs = 12;
+constexpr std::size_t kMaxGroups = 6;
+constexpr std::size_t kMaxCommands = 128;
+constexpr std::size_t kMaxObjects = 64;
 
 void check_bound(std::size_t size, std::size_t bound, const char* field) {
   if (size > bound) {

@@ -83,7 +83,8 @@ struct TypedChannel final : Channel, fdds::DataReaderListener {
 
 template <typename T>
 std::size_t typed_serialized_size(const T& value) {
-  typename IdlOf<T>::Support support;
+  // A type support computes its maximum size on construction: build it once per type.
+  static thread_local typename IdlOf<T>::Support support;
   auto sample = to_idl(value);
   const uint32_t bound = support.getSerializedSizeProvider(&sample)();
   eprosima::fastrtps::rtps::SerializedPayload_t payload(bound);
