@@ -1,0 +1,1 @@
+tp_library(tp_trajectory SOURCES trajectory_filter.cpp PUBLIC_DEPS tp_geometry)
