@@ -48,6 +48,17 @@ std::vector<CommandStream> CommandSender::due_for_retransmission(double now_s) {
 
 void CommandSender::clear_pending() { pending_.clear(); }
 
+void CommandSender::resync(std::uint64_t next_seq) {
+  if (next_seq < next_seq_) {
+    throw std::invalid_argument("CommandSender::resync(" + std::to_string(next_seq) +
+                                ") would reuse sequence numbers (next is " +
+                                std::to_string(next_seq_) + ")");
+  }
+  pending_.clear();
+  next_seq_ = next_seq;
+  acked_seq_ = next_seq - 1;
+}
+
 std::vector<CommandReceiver::Delivered> CommandReceiver::on_message(const CommandStream& message) {
   std::vector<Delivered> ready;
   for (const auto& command : message.commands) {

@@ -33,6 +33,10 @@ class CommandSender {
   std::uint64_t retransmissions() const { return retransmissions_; }
   /// Forgets everything unacknowledged (after an abort or a remote error discards them).
   void clear_pending();
+  /// Restarts the numbering at next_seq (>= next_seq()) after commands were dropped unsent, as
+  /// the operator's resume tells the workcell; everything below it counts as acknowledged.
+  /// @throws std::invalid_argument when next_seq would reuse a sequence number.
+  void resync(std::uint64_t next_seq);
 
  private:
   struct Pending {

@@ -1,0 +1,281 @@
+#include "operator_station/supervisor/supervisor.h"
+
+#include "common/lang/wire.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace teleprog::supervisor {
+
+using transport::CommandStatus;
+
+const char* policy_name(Policy policy) {
+  return policy == Policy::kTeleprogramming ? "teleprogramming" : "move-and-wait";
+}
+
+Policy policy_from_name(const std::string& name) {
+  if (name == "teleprogramming") return Policy::kTeleprogramming;
+  if (name == "move-and-wait") return Policy::kMoveAndWait;
+  throw std::invalid_argument("unknown policy '" + name +
+                              "' (expected teleprogramming or move-and-wait)");
+}
+
+const char* state_name(CommandState state) {
+  switch (state) {
+    case CommandState::kQueued: return "queued";
+    case CommandState::kSent: return "sent";
+    case CommandState::kAccepted: return "accepted";
+    case CommandState::kStarted: return "started";
+    case CommandState::kDone: return "done";
+    case CommandState::kFailed: return "failed";
+    case CommandState::kRejected: return "rejected";
+    case CommandState::kDiscarded: return "discarded";
+    case CommandState::kDropped: return "dropped";
+  }
+  return "unknown";
+}
+
+bool is_final(CommandState state) {
+  return state == CommandState::kDone || state == CommandState::kFailed ||
+         state == CommandState::kRejected || state == CommandState::kDiscarded ||
+         state == CommandState::kDropped;
+}
+
+bool is_elementary_motion(lang::Op op) {
+  switch (op) {
+    case lang::Op::kMove:
+    case lang::Op::kSlide:
+    case lang::Op::kPivot:
+    case lang::Op::kGrasp:
+    case lang::Op::kRelease:
+    case lang::Op::kInsert: return true;
+    default: return false;
+  }
+}
+
+Supervisor::Supervisor(SupervisorConfig config)
+    : config_(std::move(config)), sender_(config_.retransmit_timeout_s) {
+  if (!config_.wire_size) config_.wire_size = &transport::estimate_wire_size;
+}
+
+std::uint64_t Supervisor::submit(std::vector<lang::Command> commands, double now_s) {
+  if (halted_ || aborted_ || commands.empty()) return 0;
+  const std::uint64_t stream_id = next_stream_id_++;
+  std::uint32_t index = 0;
+  for (auto& command : commands) {
+    TrackedCommand tracked;
+    tracked.seq = next_seq_++;
+    tracked.stream_id = stream_id;
+    tracked.index_in_stream = index++;
+    command.seq = tracked.seq;
+    tracked.command = std::move(command);
+    tracked.submitted_s = now_s;
+    commands_.push_back(std::move(tracked));
+  }
+  return stream_id;
+}
+
+TrackedCommand* Supervisor::find_mutable(std::uint64_t seq) {
+  if (commands_.empty() || seq < commands_.front().seq) return nullptr;
+  const std::size_t index = seq - commands_.front().seq;
+  return index < commands_.size() ? &commands_[index] : nullptr;
+}
+
+const TrackedCommand* Supervisor::find(std::uint64_t seq) const {
+  return const_cast<Supervisor*>(this)->find_mutable(seq);
+}
+
+transport::CommandStream Supervisor::make_message(std::size_t first, std::size_t count, double now_s) {
+  transport::CommandStream message;
+  message.header = {config_.source, next_message_seq_++, now_s};
+  message.stream_id = commands_[first].stream_id;
+  message.first_seq = commands_[first].seq;
+  for (std::size_t i = first; i < first + count; ++i) {
+    message.commands.push_back(lang::to_wire(commands_[i].command));
+    commands_[i].state = CommandState::kSent;
+    commands_[i].sent_s = now_s;
+  }
+  // A stream closes with its last command; move-and-wait sends a stream piecewise.
+  const std::size_t last = first + count - 1;
+  message.closes_stream =
+      last + 1 >= commands_.size() || commands_[last + 1].stream_id != commands_[last].stream_id;
+  return message;
+}
+
+void Supervisor::count_uplink(const transport::Message& message) {
+  stats_.uplink_bytes += config_.wire_size(message);
+}
+
+std::vector<transport::Message> Supervisor::send_next(double now_s) {
+  std::vector<transport::Message> out;
+  constexpr std::size_t kMaxPerMessage = 128;  // the IDL bound of CommandStream.commands
+  while (next_unsent_ < commands_.size()) {
+    if (config_.policy == Policy::kMoveAndWait) {
+      // Wait until every command sent so far has its result.
+      for (std::size_t i = 0; i < next_unsent_; ++i) {
+        if (!is_final(commands_[i].state)) return out;
+      }
+    }
+    // One message: up to the end of the stream (teleprogramming) or up to and including the next
+    // elementary motion (move-and-wait), at most kMaxPerMessage commands.
+    std::size_t count = 0;
+    const std::uint64_t stream_id = commands_[next_unsent_].stream_id;
+    while (next_unsent_ + count < commands_.size() && count < kMaxPerMessage &&
+           commands_[next_unsent_ + count].stream_id == stream_id) {
+      ++count;
+      if (config_.policy == Policy::kMoveAndWait &&
+          is_elementary_motion(commands_[next_unsent_ + count - 1].command.op)) {
+        break;
+      }
+    }
+    auto message = make_message(next_unsent_, count, now_s);
+    sender_.on_sent(message, now_s);
+    stats_.commands_sent += count;
+    ++stats_.streams_sent;
+    next_unsent_ += count;
+    out.emplace_back(std::move(message));
+    count_uplink(out.back());
+    if (config_.policy == Policy::kMoveAndWait) return out;
+  }
+  return out;
+}
+
+std::vector<transport::Message> Supervisor::step(double now_s) {
+  std::vector<transport::Message> out;
+  if (!halted_ && !aborted_) out = send_next(now_s);
+  for (auto& resend : sender_.due_for_retransmission(now_s)) {
+    resend.header = {config_.source, next_message_seq_++, now_s};
+    out.emplace_back(std::move(resend));
+    count_uplink(out.back());
+  }
+  stats_.retransmissions = sender_.retransmissions();
+  return out;
+}
+
+void Supervisor::drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped) {
+  for (auto& c : commands_) {
+    if (c.seq > seq && !is_final(c.state)) {
+      c.state = CommandState::kDropped;
+      if (dropped != nullptr) dropped->push_back(c.seq);
+    }
+  }
+  next_unsent_ = commands_.size();
+}
+
+void Supervisor::on_failure(const CommandStatus& status, double now_s) {
+  ++stats_.errors_detected;
+  if (halted_) return;  // one error at a time: the first one stops everything after it
+  halted_ = true;
+  recovering_ = false;
+  RemoteError error;
+  error.stream_id = status.stream_id;
+  error.seq = status.seq;
+  if (const auto* c = find(status.seq)) error.op = lang::op_name(c->command.op);
+  error.reason = status.reason;
+  error.X_WE = status.achieved_pose;
+  error.wrench_E = status.wrench_E;
+  error.detected_s = now_s;
+  drop_unfinished_after(status.seq, &error.dropped);
+  sender_.clear_pending();
+  pending_error_ = std::move(error);
+}
+
+void Supervisor::on_message(const transport::Message& message, double now_s) {
+  const auto* status = std::get_if<CommandStatus>(&message);
+  if (status == nullptr) return;
+  sender_.on_ack(status->ack_seq);
+  TrackedCommand* c = find_mutable(status->seq);
+  if (c == nullptr || is_final(c->state)) return;  // an ack-only status, or a late duplicate
+  switch (status->state) {
+    case CommandStatus::State::kAccepted:
+      if (c->state == CommandState::kSent) c->state = CommandState::kAccepted;
+      break;
+    case CommandStatus::State::kStarted:
+      c->state = CommandState::kStarted;
+      c->started_s = now_s;
+      break;
+    case CommandStatus::State::kDone:
+      c->state = CommandState::kDone;
+      c->finished_s = now_s;
+      c->termination = status->termination;
+      c->achieved_pose = status->achieved_pose;
+      ++stats_.commands_executed;
+      if (c->seq > last_done_seq_) {
+        last_done_seq_ = c->seq;
+        last_done_s_ = now_s;
+      }
+      if (recovering_) {
+        ++stats_.recoveries;
+        recovering_ = false;
+      }
+      break;
+    case CommandStatus::State::kFailed:
+    case CommandStatus::State::kRejected:
+      c->state = status->state == CommandStatus::State::kFailed ? CommandState::kFailed
+                                                                : CommandState::kRejected;
+      c->finished_s = now_s;
+      c->reason = status->reason;
+      c->achieved_pose = status->achieved_pose;
+      on_failure(*status, now_s);
+      break;
+    case CommandStatus::State::kDiscarded:
+      c->state = CommandState::kDiscarded;
+      c->finished_s = now_s;
+      break;
+  }
+}
+
+std::optional<RemoteError> Supervisor::take_error() {
+  std::optional<RemoteError> out;
+  out.swap(pending_error_);
+  return out;
+}
+
+transport::OperatorControl Supervisor::resume(double now_s) {
+  if (!halted_) throw std::logic_error("resume without a remote error to resume from");
+  halted_ = false;
+  recovering_ = true;
+  sender_.resync(next_seq_);
+  transport::OperatorControl control;
+  control.header = {config_.source, next_message_seq_++, now_s};
+  control.kind = transport::OperatorControl::Kind::kResume;
+  control.seq = next_seq_;
+  count_uplink(control);
+  return control;
+}
+
+transport::OperatorControl Supervisor::abort(double now_s) {
+  aborted_ = true;
+  halted_ = true;
+  drop_unfinished_after(0, nullptr);
+  sender_.clear_pending();
+  transport::OperatorControl control;
+  control.header = {config_.source, next_message_seq_++, now_s};
+  control.kind = transport::OperatorControl::Kind::kAbort;
+  control.seq = next_seq_;
+  count_uplink(control);
+  return control;
+}
+
+bool Supervisor::idle() const {
+  return std::all_of(commands_.begin(), commands_.end(),
+                     [](const TrackedCommand& c) { return is_final(c.state); });
+}
+
+SupervisorStats Supervisor::stats() const {
+  SupervisorStats s = stats_;
+  double total = 0;
+  std::uint64_t timed = 0;
+  for (const auto& c : commands_) {
+    if (c.state == CommandState::kDone && c.started_s >= 0) {
+      total += c.finished_s - c.started_s;
+      ++timed;
+    }
+  }
+  s.mean_command_duration_s = timed > 0 ? total / static_cast<double>(timed) : 0.0;
+  s.mean_commands_between_errors =
+      static_cast<double>(s.commands_executed) / static_cast<double>(std::max<std::uint64_t>(1, s.errors_detected));
+  return s;
+}
+
+}  // namespace teleprog::supervisor

@@ -1,0 +1,150 @@
+#pragma once
+// The station's supervisor (seed §4.9, §4.10, §2.2): sends the generated command streams, tracks
+// every command (queued, sent, accepted, started, done, failed, rejected, discarded) and reacts to
+// remote errors. Two policies:
+//  - teleprogramming: every stream is sent as soon as it is submitted, never waiting (§4.10);
+//  - move-and-wait: one elementary command at a time, the next only after the previous one's
+//    result came back (the seed's §2.2 baseline).
+// On a remote failure the supervisor halts: nothing new is sent, everything after the failed
+// command is marked dropped (the workcell discards it too), and the error is handed to the
+// operator side (alert, freeze, rollback) until resume() or abort().
+// A plain step object over transport messages: the caller supplies time and carries messages.
+
+#include "common/lang/ast.h"
+#include "common/transport/messages.h"
+#include "common/transport/reliable.h"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace teleprog::supervisor {
+
+enum class Policy { kTeleprogramming, kMoveAndWait };
+const char* policy_name(Policy policy);
+/// "teleprogramming" or "move-and-wait". @throws std::invalid_argument naming the value otherwise.
+Policy policy_from_name(const std::string& name);
+
+enum class CommandState {
+  kQueued,     ///< submitted, not yet sent (move-and-wait only)
+  kSent,
+  kAccepted,
+  kStarted,
+  kDone,
+  kFailed,
+  kRejected,
+  kDiscarded,  ///< the workcell discarded it after an earlier failure
+  kDropped,    ///< dropped by the station after a failure (never sent, or sent and discarded)
+};
+const char* state_name(CommandState state);
+bool is_final(CommandState state);
+
+struct TrackedCommand {
+  std::uint64_t seq = 0;
+  std::uint64_t stream_id = 0;
+  std::uint32_t index_in_stream = 0;
+  lang::Command command;
+  CommandState state = CommandState::kQueued;
+  double submitted_s = 0, sent_s = -1, started_s = -1, finished_s = -1;
+  std::string termination;
+  std::string reason;
+  transport::PoseValue achieved_pose;
+};
+
+/// What the operator needs to know about a remote failure (§4.8).
+struct RemoteError {
+  std::uint64_t stream_id = 0;
+  std::uint64_t seq = 0;
+  std::string op;          ///< the construct that failed, e.g. "Move"
+  std::string reason;
+  transport::PoseValue X_WE;             ///< measured pose at the failure
+  std::array<double, 6> wrench_E{};      ///< measured wrench at the failure
+  std::vector<std::uint64_t> dropped;    ///< seqs that will not run
+  double detected_s = 0;                 ///< mission time the station learned of it
+};
+
+struct SupervisorConfig {
+  Policy policy = Policy::kTeleprogramming;
+  double retransmit_timeout_s = 10.0;  ///< ~ 2 x one-way delay + margin
+  std::string source = "station";
+  /// Wire size of a message (for the uplink byte count); defaults to the transport estimate.
+  std::function<std::size_t(const transport::Message&)> wire_size;
+};
+
+struct SupervisorStats {
+  std::uint64_t commands_sent = 0;     ///< distinct commands sent (retransmissions excluded)
+  std::uint64_t streams_sent = 0;      ///< distinct stream messages sent
+  std::uint64_t commands_executed = 0; ///< done
+  std::uint64_t errors_detected = 0;   ///< failed or rejected
+  std::uint64_t recoveries = 0;        ///< resumes after an error followed by a done command
+  std::uint64_t retransmissions = 0;
+  std::uint64_t uplink_bytes = 0;      ///< every stream and control message sent, resends too
+  double mean_command_duration_s = 0;  ///< over done commands with a start time
+  double mean_commands_between_errors = 0;  ///< executed / max(1, errors) (the seed's n)
+};
+
+class Supervisor {
+ public:
+  /// @throws std::invalid_argument on a non-positive retransmit timeout.
+  explicit Supervisor(SupervisorConfig config);
+
+  /// Queues the commands of one stream (§8: a contact change or the maximum time closes it).
+  /// Sequence numbers are assigned here. Returns the stream id, or 0 when halted (the commands
+  /// are not taken: the operator must replan after the error).
+  std::uint64_t submit(std::vector<lang::Command> commands, double now_s);
+
+  /// Messages to publish at now_s: new streams as the policy allows, and retransmissions.
+  std::vector<transport::Message> step(double now_s);
+  /// Handles a downlink message (statuses; other topics are ignored here).
+  void on_message(const transport::Message& message, double now_s);
+
+  /// True while a remote error waits for the operator's resume or abort.
+  bool halted() const { return halted_; }
+  /// The newest remote error not yet taken (once each).
+  std::optional<RemoteError> take_error();
+  /// The operator's resume: the workcell resynchronises to the next sequence number and executes
+  /// again. Returns the control message to send. @throws std::logic_error when not halted.
+  transport::OperatorControl resume(double now_s);
+  /// Abort: drops everything queued and in flight, halts the workcell for good.
+  transport::OperatorControl abort(double now_s);
+
+  /// Every command submitted has a final state.
+  bool idle() const;
+  /// seq of the last command confirmed done (0: none); its achieved pose is the remote's state.
+  std::uint64_t last_done_seq() const { return last_done_seq_; }
+  double last_done_s() const { return last_done_s_; }
+  const std::vector<TrackedCommand>& commands() const { return commands_; }
+  const TrackedCommand* find(std::uint64_t seq) const;
+  SupervisorStats stats() const;
+  const SupervisorConfig& config() const { return config_; }
+
+ private:
+  TrackedCommand* find_mutable(std::uint64_t seq);
+  std::vector<transport::Message> send_next(double now_s);
+  transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s);
+  void count_uplink(const transport::Message& message);
+  void on_failure(const transport::CommandStatus& status, double now_s);
+  void drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped);
+
+  SupervisorConfig config_;
+  transport::CommandSender sender_;
+  std::vector<TrackedCommand> commands_;  // in seq order; seq = index + first seq of the run
+  std::size_t next_unsent_ = 0;           // index into commands_
+  std::uint64_t next_seq_ = 1;
+  std::uint64_t next_stream_id_ = 1;
+  std::uint64_t next_message_seq_ = 1;
+  std::uint64_t last_done_seq_ = 0;
+  double last_done_s_ = -1;
+  bool halted_ = false;
+  bool aborted_ = false;
+  bool recovering_ = false;
+  std::optional<RemoteError> pending_error_;
+  SupervisorStats stats_;
+};
+
+/// True for the constructs that move the robot or the gripper (the "elementary commands" of §2.2
+/// that move-and-wait waits for): Move, Slide, Pivot, Grasp, Release, Insert.
+bool is_elementary_motion(lang::Op op);
+
+}  // namespace teleprog::supervisor

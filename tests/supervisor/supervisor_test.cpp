@@ -1,0 +1,164 @@
+#include "operator_station/supervisor/supervisor.h"
+
+#include "common/lang/parser.h"
+#include "common/lang/wire.h"
+
+#include <gtest/gtest.h>
+
+namespace teleprog::supervisor {
+namespace {
+
+using transport::CommandStatus;
+
+lang::Command cmd(const std::string& text) {
+  auto r = lang::parse_command(text);
+  EXPECT_TRUE(r.ok()) << text;
+  return r.command;
+}
+
+std::vector<lang::Command> slide_stream() {
+  return {cmd("AssignMode (P, P, F, F, P, P)"), cmd("Force (<0, 0, -F_slide>, 0)"),
+          cmd("Slide (<0, 0.05, 0>)")};
+}
+
+CommandStatus status(std::uint64_t seq, CommandStatus::State state, std::uint64_t ack) {
+  CommandStatus s;
+  s.seq = seq;
+  s.state = state;
+  s.ack_seq = ack;
+  return s;
+}
+
+std::vector<transport::CommandStream> streams(const std::vector<transport::Message>& messages) {
+  std::vector<transport::CommandStream> out;
+  for (const auto& m : messages) {
+    if (const auto* s = std::get_if<transport::CommandStream>(&m)) out.push_back(*s);
+  }
+  return out;
+}
+
+TEST(Supervisor, TeleprogrammingSendsEveryStreamAtOnceWithoutWaiting) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  EXPECT_EQ(sup.submit(slide_stream(), 0.0), 1u);
+  EXPECT_EQ(sup.submit(slide_stream(), 0.1), 2u);
+  const auto sent = streams(sup.step(0.1));
+  ASSERT_EQ(sent.size(), 2u);
+  EXPECT_EQ(sent[0].first_seq, 1u);
+  EXPECT_EQ(sent[1].first_seq, 4u);
+  EXPECT_EQ(sent[1].commands.size(), 3u);
+  EXPECT_TRUE(sent[0].closes_stream);
+  // The wire form decodes back to the commands submitted.
+  auto decoded = lang::from_wire(sent[0].commands[2]);
+  ASSERT_TRUE(decoded.ok()) << decoded.error;
+  EXPECT_EQ(decoded.value->op, lang::Op::kSlide);
+  EXPECT_EQ(sup.stats().commands_sent, 6u);
+  EXPECT_EQ(sup.stats().streams_sent, 2u);
+}
+
+TEST(Supervisor, MoveAndWaitSendsOneElementaryCommandThenWaitsForItsResult) {
+  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}});
+  sup.submit({cmd("Move (<0.1, 0, 0>, 0)"), cmd("Move (<0.2, 0, 0>, 0)")}, 0.0);
+  auto sent = streams(sup.step(0.0));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].commands.size(), 1u);
+  EXPECT_FALSE(sent[0].closes_stream);
+  EXPECT_TRUE(streams(sup.step(1.0)).empty()) << "must wait for the first move's result";
+  sup.on_message(status(1, CommandStatus::State::kDone, 1), 2.0);
+  sent = streams(sup.step(2.0));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].first_seq, 2u);
+  EXPECT_TRUE(sent[0].closes_stream);
+}
+
+TEST(Supervisor, MoveAndWaitGroupsSetupCommandsWithTheirMotion) {
+  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  const auto sent = streams(sup.step(0.0));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].commands.size(), 3u) << "AssignMode and Force go with their Slide";
+}
+
+TEST(Supervisor, ARemoteFailureHaltsDropsWhatFollowsAndReportsWhatTheOperatorNeeds) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  sup.on_message(status(1, CommandStatus::State::kDone, 3), 1.0);
+  sup.on_message(status(2, CommandStatus::State::kDone, 3), 1.0);
+  auto fail = status(3, CommandStatus::State::kFailed, 6);
+  fail.reason = "guard not met within 0.02 m";
+  fail.achieved_pose.p_m = {0.4, 0.1, 0.2};
+  fail.wrench_E = {0, 0, -3, 0, 0, 0};
+  sup.on_message(fail, 1.5);
+  EXPECT_TRUE(sup.halted());
+  const auto error = sup.take_error();
+  ASSERT_TRUE(error.has_value());
+  EXPECT_EQ(error->seq, 3u);
+  EXPECT_EQ(error->op, "Slide");
+  EXPECT_EQ(error->reason, "guard not met within 0.02 m");
+  EXPECT_EQ(error->X_WE.p_m[0], 0.4);
+  EXPECT_EQ(error->dropped, (std::vector<std::uint64_t>{4, 5, 6}));
+  EXPECT_FALSE(sup.take_error().has_value()) << "handed over once";
+  EXPECT_EQ(sup.find(5)->state, CommandState::kDropped);
+  EXPECT_EQ(sup.submit(slide_stream(), 1.6), 0u) << "no new commands while halted";
+  EXPECT_TRUE(sup.idle());
+  EXPECT_EQ(sup.last_done_seq(), 2u);
+}
+
+TEST(Supervisor, ResumeResynchronisesTheWorkcellAndARecoveryIsCounted) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  sup.on_message(status(3, CommandStatus::State::kFailed, 3), 1.0);
+  const auto control = sup.resume(2.0);
+  EXPECT_EQ(control.kind, transport::OperatorControl::Kind::kResume);
+  EXPECT_EQ(control.seq, 4u);
+  EXPECT_THROW(sup.resume(2.0), std::logic_error);
+  sup.submit(slide_stream(), 2.0);
+  const auto sent = streams(sup.step(2.0));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].first_seq, 4u);
+  sup.on_message(status(6, CommandStatus::State::kDone, 6), 3.0);
+  const auto s = sup.stats();
+  EXPECT_EQ(s.errors_detected, 1u);
+  EXPECT_EQ(s.recoveries, 1u);
+  EXPECT_EQ(s.commands_executed, 1u);
+}
+
+TEST(Supervisor, UnacknowledgedStreamsAreRetransmittedUntilAcked) {
+  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  EXPECT_TRUE(sup.step(2.9).empty());
+  const auto resent = streams(sup.step(3.0));
+  ASSERT_EQ(resent.size(), 1u);
+  EXPECT_TRUE(resent[0].retransmission);
+  sup.on_message(status(0, CommandStatus::State::kAccepted, 3), 3.5);
+  EXPECT_TRUE(sup.step(10.0).empty());
+  EXPECT_EQ(sup.stats().retransmissions, 1u);
+  EXPECT_EQ(sup.stats().commands_sent, 3u) << "retransmissions are not new commands";
+}
+
+TEST(Supervisor, AbortDropsEverythingAndRefusesNewWork) {
+  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  const auto control = sup.abort(0.5);
+  EXPECT_EQ(control.kind, transport::OperatorControl::Kind::kAbort);
+  EXPECT_TRUE(sup.step(1.0).empty());
+  EXPECT_TRUE(sup.idle());
+  EXPECT_EQ(sup.submit(slide_stream(), 1.0), 0u);
+}
+
+TEST(Supervisor, PolicyNamesRoundTripAndUnknownNamesAreRejected) {
+  EXPECT_EQ(policy_from_name("move-and-wait"), Policy::kMoveAndWait);
+  EXPECT_STREQ(policy_name(Policy::kTeleprogramming), "teleprogramming");
+  try {
+    policy_from_name("fast");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown policy 'fast' (expected teleprogramming or move-and-wait)");
+  }
+}
+
+}  // namespace
+}  // namespace teleprog::supervisor
