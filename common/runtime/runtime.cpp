@@ -1,5 +1,8 @@
 #include "common/runtime/runtime.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -19,6 +22,13 @@ void install_stop_handlers() {
 
 bool stop_requested() { return g_stop.load(); }
 void request_stop() { g_stop.store(true); }
+
+bool try_realtime_priority(int priority) {
+  if (priority <= 0) return false;
+  sched_param param{};
+  param.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+}
 
 std::string executable_dir() {
   std::error_code ec;

@@ -17,6 +17,11 @@ void request_stop();
 /// @throws std::runtime_error listing the places tried when it is nowhere.
 std::string find_project_file(const std::string& relative_path);
 
+/// Puts the calling thread (and every thread it creates afterwards, e.g. the DDS threads) under
+/// SCHED_FIFO with `priority` (1-99), so timing holds when the machine is loaded. Returns false
+/// (and changes nothing) when the system does not allow it; priority 0 does nothing.
+bool try_realtime_priority(int priority);
+
 /// Directory holding the running executable.
 std::string executable_dir();
 

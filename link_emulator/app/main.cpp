@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   double stats_period_s = 1.0;
   std::string dds_profile = "configs/dds/loopback.xml";
   std::string log_level = "info";
+  int rt_priority = 0;
   app.add_option("--profile,--link", profile_path, "Link profile YAML (configs/links/*.yaml)")->required();
   app.add_option("--domain-a", domain_a, "DDS domain of the station side")->check(CLI::Range(0, 232));
   app.add_option("--domain-b", domain_b, "DDS domain of the workcell side")->check(CLI::Range(0, 232));
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--dds-profile", dds_profile, "Fast DDS XML profiles (default: loopback only)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  app.add_option("--rt-priority", rt_priority,
+                 "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
+      ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
 
   if (domain_a == domain_b) {
@@ -63,6 +67,9 @@ int main(int argc, char** argv) {
     tp::log::set_component("link");
     tp::log::set_level(log_level);
     tp::runtime::install_stop_handlers();
+    if (rt_priority > 0 && !tp::runtime::try_realtime_priority(rt_priority)) {
+      tp::log::warn("cannot run under SCHED_FIFO priority {}; timing may suffer under load", rt_priority);
+    }
     std::unique_ptr<tp::link::StatsCsvWriter> stats;
     if (!stats_csv.empty()) stats = std::make_unique<tp::link::StatsCsvWriter>(stats_csv);
     tp::time::HostSteadyClock clock;

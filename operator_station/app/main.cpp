@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   double peer_timeout_s = 30.0;
   std::string received_csv;
   std::string log_level = "info";
+  int rt_priority = 0;
   tp::station::LinkCheckConfig check;
   app.add_option("--domain", domain, "DDS domain of the station side (A)")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile, "Fast DDS XML profiles (default: loopback only)");
@@ -40,12 +41,18 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--received-csv", received_csv, "Write every received message (topic, seq, times) here");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  app.add_option("--rt-priority", rt_priority,
+                 "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
+      ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
 
   try {
     tp::log::set_component("station");
     tp::log::set_level(log_level);
     tp::runtime::install_stop_handlers();
+    if (rt_priority > 0 && !tp::runtime::try_realtime_priority(rt_priority)) {
+      tp::log::warn("cannot run under SCHED_FIFO priority {}; timing may suffer under load", rt_priority);
+    }
     tp::time::HostSteadyClock clock;  // stamps comparable across the processes of this host
     tp::dds::EndpointOptions options;
     options.domain_id = domain;

@@ -78,16 +78,18 @@ def main():
         logs = {k: open(os.path.join(tmp, k + ".log"), "w") for k in ("link", "workcell")}
         emulator = subprocess.Popen(
             [os.path.join(args.bin, "link_emulator"), "--profile", link, "--domain-a", str(a),
-             "--domain-b", str(b), "--stats", paths["link"], "--duration", "90"],
+             "--domain-b", str(b), "--stats", paths["link"], "--duration", "90",
+             "--rt-priority", "20"],
             stderr=logs["link"])
         workcell = subprocess.Popen(
             [os.path.join(args.bin, "remote_workcell"), "--domain", str(b), "--state-rate", "10",
-             "--received-csv", paths["workcell"], "--duration", "90"], stderr=logs["workcell"])
+             "--received-csv", paths["workcell"], "--duration", "90", "--rt-priority", "20"],
+            stderr=logs["workcell"])
         try:
             station = subprocess.run(
                 [os.path.join(args.bin, "operator_station"), "--domain", str(a), "--pings",
                  str(args.pings), "--ping-period", "0.2", "--received-csv", paths["station"],
-                 "--retransmit-timeout", "2"],
+                 "--retransmit-timeout", "2", "--rt-priority", "20"],
                 capture_output=True, text=True, timeout=120)
             print(station.stdout)
             checker.check(station.returncode == 0,

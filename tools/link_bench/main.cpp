@@ -27,6 +27,10 @@
 
 extern char** environ;
 
+namespace {
+int g_rt_priority = 20;
+}
+
 namespace tp = teleprog;
 using tp::transport::Topic;
 
@@ -87,7 +91,7 @@ Run run(const std::string& bin, const std::string& dds_profile, const std::strin
   std::ofstream(profile_path) << link_yaml;
   std::vector<std::string> args = {bin + "/link_emulator", "--profile", profile_path, "--domain-a",
                                    std::to_string(domain_a), "--domain-b", std::to_string(domain_b),
-                                   "--log-level", "warn"};
+                                   "--log-level", "warn", "--rt-priority", std::to_string(g_rt_priority)};
   if (const char* stats = std::getenv("LINK_BENCH_STATS_DIR")) {
     args.push_back("--stats");
     args.push_back(std::string(stats) + "/link_" + std::to_string(domain_a) + ".csv");
@@ -150,7 +154,12 @@ int main(int argc, char** argv) {
   app.add_option("--bin", bin, "Directory of link_emulator");
   app.add_option("--duration", duration_s, "Seconds of traffic per delay run");
   app.add_option("--slow-duration", slow_duration_s, "Seconds of traffic of the 1200 bit/s run");
+  app.add_option("--rt-priority", g_rt_priority, "SCHED_FIFO priority of the bench and the emulator (0: off)");
   CLI11_PARSE(app, argc, argv);
+  if (g_rt_priority > 0 && !tp::runtime::try_realtime_priority(g_rt_priority)) {
+    std::fprintf(stderr, "link_bench: SCHED_FIFO not allowed; running at normal priority\n");
+    g_rt_priority = 0;
+  }
   dds_profile = tp::runtime::find_project_file(dds_profile);
 
   const double delay_s = 0.1;
