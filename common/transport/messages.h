@@ -11,6 +11,14 @@
 
 namespace teleprog::transport {
 
+// Bounds of the bounded sequences of idl/teleprog.idl (fastddsgen 2.3 does not enforce them; the
+// dds adapter and the language's wire decoder check them). Keep in step with the IDL.
+inline constexpr std::size_t kMaxScalarsPerArg = 6;
+inline constexpr std::size_t kMaxArgsPerCommand = 12;
+inline constexpr std::size_t kMaxGroupsPerCommand = 6;
+inline constexpr std::size_t kMaxCommandsPerMessage = 128;
+inline constexpr std::size_t kMaxObjectsPerUpdate = 64;
+
 /// Every message starts with this. `seq` counts messages per (source, topic) from 1.
 struct Header {
   std::string source;     ///< "station", "workcell" or "link"

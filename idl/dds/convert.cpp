@@ -7,11 +7,11 @@ namespace teleprog::dds {
 namespace {
 
 // Bounds of idl/teleprog.idl (fastddsgen 2.3 does not enforce them).
-constexpr std::size_t kMaxScalars = 6;
-constexpr std::size_t kMaxArgs = 12;
-constexpr std::size_t kMaxGroups = 6;
-constexpr std::size_t kMaxCommands = 128;
-constexpr std::size_t kMaxObjects = 64;
+constexpr std::size_t kMaxScalars = transport::kMaxScalarsPerArg;
+constexpr std::size_t kMaxArgs = transport::kMaxArgsPerCommand;
+constexpr std::size_t kMaxGroups = transport::kMaxGroupsPerCommand;
+constexpr std::size_t kMaxCommands = transport::kMaxCommandsPerMessage;
+constexpr std::size_t kMaxObjects = transport::kMaxObjectsPerUpdate;
 
 void check_bound(std::size_t size, std::size_t bound, const char* field) {
   if (size > bound) {

@@ -108,7 +108,7 @@ void Supervisor::count_uplink(const transport::Message& message) {
 
 std::vector<transport::Message> Supervisor::send_next(double now_s) {
   std::vector<transport::Message> out;
-  constexpr std::size_t kMaxPerMessage = 128;  // the IDL bound of CommandStream.commands
+  constexpr std::size_t kMaxPerMessage = transport::kMaxCommandsPerMessage;
   while (next_unsent_ < commands_.size()) {
     if (config_.policy == Policy::kMoveAndWait) {
       // Wait until every command sent so far has its result.

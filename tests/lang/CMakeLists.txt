@@ -1,0 +1,4 @@
+tp_gtest(tp_lang_tests
+  SOURCES parser_test.cpp printer_test.cpp validator_test.cpp wire_test.cpp fuzz_test.cpp
+  DEPS tp_lang
+  LABELS unit)
