@@ -79,7 +79,8 @@ Vector3 toward(const Vector3& n, const Vector3& u) { return n.dot(u) < 0 ? Vecto
 // Centroid of the overlap of two convex faces, in W, projected on the environment face's plane.
 bool overlap_centroid(const std::vector<Vector3>& subject, const std::vector<Vector3>& clip,
                       const Vector3& n, Vector3& centroid) {
-  std::vector<Vector3> poly = subject, next;
+  thread_local std::vector<Vector3> poly, next;
+  poly.assign(subject.begin(), subject.end());
   for (std::size_t i = 0; i < clip.size() && !poly.empty(); ++i) {
     const Vector3& a = clip[i];
     const Vector3& b = clip[(i + 1) % clip.size()];
@@ -294,7 +295,10 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
     const Face& A = M.faces()[f1.index];
     const Face& B = O.faces()[f2.index];
     if (A.convex_polygon && B.convex_polygon) {
-      std::vector<Vector3> subject, clip;
+      // Scratch buffers reused across calls: no allocation once they have grown.
+      thread_local std::vector<Vector3> subject, clip;
+      subject.clear();
+      clip.clear();
       for (int i : A.loop) {
         const Vector3 p = X_WM * M.vertices()[i];
         subject.push_back(p - n2 * n2.dot(p - c.c2_W));

@@ -1,0 +1,640 @@
+#include "operator_station/world/world.h"
+
+#include "operator_station/world/motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace teleprog::world {
+
+const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::ok: return "ok";
+    case StepStatus::stopped_at_contact: return "stopped_at_contact";
+    case StepStatus::refused_unwanted_collision: return "refused_unwanted_collision";
+    case StepStatus::invalid_command: return "invalid_command";
+  }
+  return "?";
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+World::World(Scene scene, const WorldParams& params, const Pose& X_WE)
+    : scene_(std::move(scene)), params_(params), engine_(params.distance) {
+  if (!geometry::is_finite(X_WE)) throw std::invalid_argument("World: X_WE is not finite");
+  frames_.push_back({"E", X_WE});
+  for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+    const Object& o = scene_.objects[i];
+    if (!geometry::is_finite(o.X_WO)) {
+      throw std::invalid_argument("World: pose of '" + o.name + "' is not finite");
+    }
+    Body b;
+    b.name = o.name;
+    b.frame = -1;
+    b.X_FB = o.X_WO;
+    b.shape = o.shape;
+    for (const auto& piece : o.pieces) b.pieces.push_back(engine_.add_shape(piece));
+    b.scene_object = static_cast<int>(i);
+    bodies_.push_back(std::move(b));
+  }
+  if (!scene_.wanted.empty() || !scene_.unwanted.empty()) {
+    wanted_names_ = scene_.wanted;
+    unwanted_names_ = scene_.unwanted;
+    explicit_monitoring_ = true;
+  }
+}
+
+World::FrameId World::add_frame(const std::string& name, const Pose& X_WF) {
+  if (!geometry::is_finite(X_WF)) throw std::invalid_argument("frame '" + name + "': pose not finite");
+  frames_.push_back({name, X_WF});
+  units_dirty_ = true;
+  return static_cast<FrameId>(frames_.size()) - 1;
+}
+
+void World::set_frame_pose(FrameId f, const Pose& X_WF) {
+  if (!geometry::is_finite(X_WF)) throw std::invalid_argument("set_frame_pose: pose not finite");
+  frames_.at(f).X_WF = X_WF;
+  state_now_valid_ = false;
+}
+
+void World::add_moving_body(const std::string& name, FrameId f, const Pose& X_FB,
+                            const std::vector<Polyhedron>& pieces) {
+  if (find_body(name) >= 0) throw std::invalid_argument("duplicate body name '" + name + "'");
+  if (f < 0 || f >= static_cast<FrameId>(frames_.size())) {
+    throw std::invalid_argument("body '" + name + "': unknown frame " + std::to_string(f));
+  }
+  if (pieces.empty()) throw std::invalid_argument("body '" + name + "' has no pieces");
+  Body b;
+  b.name = name;
+  b.frame = f;
+  b.X_FB = X_FB;
+  b.shape = pieces.front();
+  for (const auto& p : pieces) {
+    if (!p.is_convex()) throw std::invalid_argument("body '" + name + "': a piece is not convex");
+    b.pieces.push_back(engine_.add_shape(p));
+  }
+  bodies_.push_back(std::move(b));
+  units_dirty_ = true;
+}
+
+int World::find_body(const std::string& name) const {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (bodies_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void World::grasp(const std::string& name) {
+  const int b = find_body(name);
+  if (b < 0 || bodies_[b].scene_object < 0) {
+    throw std::invalid_argument("grasp: unknown scene object '" + name + "'");
+  }
+  const Object& o = scene_.objects[bodies_[b].scene_object];
+  if (o.fixed) throw std::invalid_argument("grasp: '" + name + "' is fixed");
+  release();
+  bodies_[b].X_FB = X_WE().inverse() * bodies_[b].X_FB;
+  bodies_[b].frame = kEndEffector;
+  held_body_ = b;
+  held_name_ = name;
+  units_dirty_ = true;
+}
+
+void World::release() {
+  if (held_body_ < 0) return;
+  Body& b = bodies_[held_body_];
+  b.X_FB = X_WE() * b.X_FB;
+  b.frame = -1;
+  scene_.objects[b.scene_object].X_WO = b.X_FB;
+  held_body_ = -1;
+  held_name_.clear();
+  units_dirty_ = true;
+}
+
+void World::set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted) {
+  for (const auto* list : {&wanted, &unwanted}) {
+    for (const auto& p : *list) {
+      for (const auto* n : {&p.first, &p.second}) {
+        if (find_body(*n) < 0) {
+          throw std::invalid_argument(std::string("unknown object '") + *n + "' in the " +
+                                      (list == &wanted ? "wanted" : "unwanted") +
+                                      " collision list");
+        }
+      }
+    }
+  }
+  wanted_names_ = wanted;
+  unwanted_names_ = unwanted;
+  explicit_monitoring_ = true;
+  units_dirty_ = true;
+}
+
+void World::use_default_monitoring() {
+  explicit_monitoring_ = false;
+  units_dirty_ = true;
+}
+
+void World::rebuild_units() {
+  units_.clear();
+  auto add_pair = [&](int a, int b, bool wanted) {
+    const bool am = bodies_[a].frame >= 0, bm = bodies_[b].frame >= 0;
+    if (am == bm) return;  // not exactly one moving body: inactive
+    if (!am) std::swap(a, b);
+    for (const auto& u : units_) {
+      if (u.moving_body == a && u.env_body == b) return;
+    }
+    for (int pa : bodies_[a].pieces) {
+      for (int pb : bodies_[b].pieces) {
+        Unit u;
+        u.moving_body = a;
+        u.env_body = b;
+        u.moving_shape = pa;
+        u.env_shape = pb;
+        u.wanted = wanted;
+        units_.push_back(u);
+      }
+    }
+  };
+  if (explicit_monitoring_) {
+    // Unwanted first so that a pair listed in both is treated as unwanted (the safe choice).
+    for (const auto& p : unwanted_names_) {
+      const int a = find_body(p.first), b = find_body(p.second);
+      if (a < 0 || b < 0) {
+        throw std::invalid_argument("unknown object '" + (a < 0 ? p.first : p.second) +
+                                    "' in the unwanted collision list");
+      }
+      add_pair(a, b, false);
+    }
+    for (const auto& p : wanted_names_) {
+      const int a = find_body(p.first), b = find_body(p.second);
+      if (a < 0 || b < 0) {
+        throw std::invalid_argument("unknown object '" + (a < 0 ? p.first : p.second) +
+                                    "' in the wanted collision list");
+      }
+      add_pair(a, b, true);
+    }
+  } else {
+    for (std::size_t m = 0; m < bodies_.size(); ++m) {
+      if (bodies_[m].frame < 0) continue;
+      for (std::size_t e = 0; e < bodies_.size(); ++e) {
+        if (bodies_[e].frame >= 0) continue;
+        add_pair(static_cast<int>(m), static_cast<int>(e), static_cast<int>(m) == held_body_);
+      }
+    }
+  }
+  const std::size_t n = units_.size();
+  state_now_.assign(n, {});
+  s_lo_.assign(n, {});
+  s_try_.assign(n, {});
+  s_hi_.assign(n, {});
+  thresholds_.assign(n, 0);
+  bounds_.assign(n, 0);
+  near_.assign(n, 0);
+  state_now_valid_ = false;
+  units_dirty_ = false;
+}
+
+Pose World::piece_pose(int body, const std::vector<Pose>& X_WF) const {
+  const Body& b = bodies_[body];
+  return b.frame >= 0 ? Pose(X_WF[b.frame] * b.X_FB) : b.X_FB;
+}
+
+Pose World::body_pose(int body) const {
+  const Body& b = bodies_.at(body);
+  return b.frame >= 0 ? Pose(frames_[b.frame].X_WF * b.X_FB) : b.X_FB;
+}
+
+// Evaluates units at the configuration X_WF: all of them (`all`, with a sphere cull against the
+// motion bound) or only the near ones.
+void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all) {
+  const double margin = params_.contact_tolerance_m + 1e-9;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    if (!all && !near_[i]) continue;
+    Unit& u = units_[i];
+    const Pose XA = piece_pose(u.moving_body, X_WF);
+    const Pose XB = piece_pose(u.env_body, X_WF);
+    const Polyhedron& A = engine_.shape(u.moving_shape);
+    const Polyhedron& B = engine_.shape(u.env_shape);
+    UnitState& st = out[i];
+    if (all) {
+      const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+      const double lb = (XA * A.sphere_center_O() - XB * B.sphere_center_O()).norm() -
+                        A.sphere_radius_m() - B.sphere_radius_m();
+      if (lb > eps + bounds_[i] + margin) {
+        st.exact = false;
+        st.lb = lb;
+        st.overlapping = false;
+        continue;
+      }
+    }
+    const PairDistance pd = engine_.distance(u.moving_shape, XA, u.env_shape, XB, &u.warm);
+    ++queries_;
+    if (record_queries_) last_queries_.push_back({u.moving_shape, u.env_shape, XA, XB});
+    st.exact = true;
+    st.d = pd.distance_m;
+    st.lb = pd.lower_bound_m;
+    st.overlapping = pd.overlapping;
+    st.pA = pd.p_A_W;
+    st.pB = pd.p_B_W;
+  }
+}
+
+const StepResult& World::step(const geometry::Displacement& delta_E) {
+  return step(geometry::apply(X_WE(), delta_E));
+}
+
+const StepResult& World::evaluate() {
+  if (units_dirty_) rebuild_units();
+  queries_ = 0;
+  last_queries_.clear();
+  const std::size_t nf = frames_.size();
+  X0_.resize(nf);
+  for (std::size_t k = 0; k < nf; ++k) X0_[k] = frames_[k].X_WF;
+  std::fill(bounds_.begin(), bounds_.end(), 0.0);
+  evaluate_units(X0_, state_now_, true);
+  state_now_valid_ = true;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    thresholds_[i] = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+    near_[i] = state_now_[i].exact;
+  }
+  result_.status = StepStatus::ok;
+  result_.blocking_1.clear();
+  result_.blocking_2.clear();
+  result_.realigned = false;
+  result_.penetration = false;
+  collect_contacts(X0_, state_now_);
+  return finish(0.0);
+}
+
+const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_WF_cmd) {
+  if (units_dirty_) rebuild_units();
+  queries_ = 0;
+  last_queries_.clear();
+  result_.status = StepStatus::ok;
+  result_.blocking_1.clear();
+  result_.blocking_2.clear();
+  result_.realigned = false;
+  result_.penetration = false;
+  const std::size_t nf = frames_.size();
+  bool valid = geometry::is_finite(X_WE_cmd) && X_WF_cmd.size() < nf;
+  for (const auto& X : X_WF_cmd) valid = valid && geometry::is_finite(X);
+  if (!valid) {
+    evaluate();
+    result_.status = StepStatus::invalid_command;
+    return result_;
+  }
+  X0_.resize(nf);
+  X1_.resize(nf);
+  Xs_.resize(nf);
+  twists_.resize(nf);
+  for (std::size_t k = 0; k < nf; ++k) {
+    X0_[k] = frames_[k].X_WF;
+    X1_[k] = k == 0 ? X_WE_cmd : (k - 1 < X_WF_cmd.size() ? X_WF_cmd[k - 1] : X0_[k]);
+    // Re-orthonormalise only a rotation that drifted (the SVD costs ~1 us per frame).
+    if ((X1_[k].linear().transpose() * X1_[k].linear() - geometry::Matrix3::Identity())
+            .lpNorm<Eigen::Infinity>() > 1e-12) {
+      X1_[k].linear() = geometry::orthonormalize(X1_[k].linear());
+    }
+    twists_[k] = log_se3(X0_[k].inverse() * X1_[k]);
+  }
+  const double tol_pen = params_.penetration_tolerance_m;
+  const double tol_c = params_.contact_tolerance_m;
+  const double margin = tol_c + 1e-9;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    const Unit& u = units_[i];
+    if (i > 0 && units_[i - 1].moving_shape == u.moving_shape) {  // same moving piece: same bound
+      bounds_[i] = bounds_[i - 1];
+      continue;
+    }
+    const Body& b = bodies_[u.moving_body];
+    const Polyhedron& A = engine_.shape(u.moving_shape);
+    bounds_[i] = motion_bound(twists_[b.frame], b.X_FB * A.sphere_center_O(), A.sphere_radius_m());
+  }
+  // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
+  // whose certified lower bound no longer rules out contact within this step's motion.
+  if (!state_now_valid_) {
+    evaluate_units(X0_, state_now_, true);
+  } else {
+    bool missing = false;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      UnitState& st = state_now_[i];
+      const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+      near_[i] = !st.exact && st.lb <= eps + bounds_[i] + margin;
+      if (near_[i]) {
+        // The decayed bound no longer rules the pair out: refresh it from the bounding spheres
+        // before paying for a narrow-phase query.
+        const Unit& u = units_[i];
+        const Polyhedron& A = engine_.shape(u.moving_shape);
+        const Polyhedron& B = engine_.shape(u.env_shape);
+        st.lb = std::max(st.lb, (piece_pose(u.moving_body, X0_) * A.sphere_center_O() -
+                                 piece_pose(u.env_body, X0_) * B.sphere_center_O())
+                                        .norm() -
+                                    A.sphere_radius_m() - B.sphere_radius_m());
+        near_[i] = st.lb <= eps + bounds_[i] + margin;
+      }
+      missing = missing || near_[i];
+    }
+    if (missing) evaluate_units(X0_, state_now_, false);
+  }
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    const UnitState& st = state_now_[i];
+    const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+    near_[i] = st.exact && !st.overlapping && st.d <= eps + bounds_[i] + margin;
+    thresholds_[i] = st.exact ? std::min(eps, st.d) : eps;
+    s_lo_[i] = st;
+  }
+  bool penetration_at_start = false;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    if (state_now_[i].exact && state_now_[i].overlapping) penetration_at_start = true;
+  }
+
+  auto configure = [&](double s) {
+    for (std::size_t k = 0; k < nf; ++k) Xs_[k] = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
+  };
+  auto feasible = [&](const std::vector<UnitState>& st, int* worst) {
+    bool ok = true;
+    double worst_gap = kInf;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      if (!near_[i]) continue;
+      const double gap = st[i].overlapping ? -kInf : st[i].d - thresholds_[i];
+      if (gap < -tol_pen) {
+        ok = false;
+        if (gap < worst_gap) worst_gap = gap, *worst = static_cast<int>(i);
+      }
+    }
+    return ok;
+  };
+  // First s in [a, b] where unit i's gap along its normal, measured at s_ref, reaches zero
+  // (seed Eq. 8-9 evaluated on the exact screw motion); b when none, a when blocked.
+  auto root = [&](int i, const UnitState& st, double s_ref, double a, double b, bool* valid_model) {
+    *valid_model = true;
+    if (!st.exact || st.overlapping || st.d <= 0) {
+      *valid_model = false;
+      return b;
+    }
+    const int k = bodies_[units_[i].moving_body].frame;
+    const Vector3 n = (st.pB - st.pA) / st.d;
+    const Pose X_ref = s_ref == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_ref));
+    const Vector3 x_F = X_ref.inverse() * st.pA;
+    const double thr = thresholds_[i];
+    auto h = [&](double s) {
+      const Pose X = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
+      return n.dot(st.pB - X * x_F) - thr;
+    };
+    const double delta = 0.25 * tol_pen;
+    const double ha = h(a);
+    if (ha < -delta) {
+      *valid_model = false;
+      return b;
+    }
+    {
+      const Pose Xa = a == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], a));
+      const Vector3 vel = Xa.linear() * (twists_[k].omega.cross(x_F) + twists_[k].v);
+      const double slope = -n.dot(vel);  // Eq. 8: rate of change of d along the motion
+      if (ha <= tol_c && slope < -1e-12 * (1.0 + vel.norm())) {
+        // Already at contact and moving in: Eq. 9 gives t ~ 0, unless the gap allows a sliver.
+        if (ha <= delta) return a;
+      }
+    }
+    // Cheap exits before sampling. The gap's second derivative is bounded by |omega| |x_dot|
+    // (constant speed on a screw), so h stays within that bound * (b-a)^2 / 8 of its chord.
+    const double hb = h(b);
+    const double speed = (twists_[k].v + twists_[k].omega.cross(x_F)).norm();
+    const double sag = twists_[k].omega.norm() * speed * (b - a) * (b - a) / 8.0;
+    if (hb >= -delta && std::min(ha, hb) > sag) return b;  // no contact within [a, b]
+    if (twists_[k].omega.squaredNorm() == 0.0 && hb < -delta) {
+      // Pure translation: h is linear and Eq. 9 is exact, t = -(d - eps) / delta_d.
+      const double s = a + (b - a) * ha / (ha - hb);
+      return h(s) >= 0 ? s : a + (b - a) * std::max(0.0, (ha - 1e-15) / (ha - hb));
+    }
+    constexpr int kSamples = 8;
+    double lo = a, hlo = ha, hi = b, hhi = 0;
+    bool found = false;
+    for (int j = 1; j <= kSamples; ++j) {
+      const double s = a + (b - a) * j / kSamples;
+      const double hs = h(s);
+      if (hs < -delta) {
+        hi = s, hhi = hs, found = true;
+        break;
+      }
+      lo = s, hlo = hs;
+    }
+    if (!found) return b;
+    if (hlo < 0) return lo;
+    int side = 0;
+    for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {  // Illinois regula falsi
+      double s = (lo * hhi - hi * hlo) / (hhi - hlo);
+      if (!(s > lo && s < hi)) s = 0.5 * (lo + hi);
+      const double hs = h(s);
+      if (hs >= 0) {
+        lo = s, hlo = hs;
+        if (side == 1) hhi *= 0.5;
+        side = 1;
+        if (hs <= 1e-15) break;
+      } else {
+        hi = s, hhi = hs;
+        if (side == -1) hlo *= 0.5;
+        side = -1;
+      }
+    }
+    return lo;
+  };
+
+  double s_lo = 0, s_hi = 1;
+  bool hi_known = false;
+  int blocking = -1;
+  bool done = false;
+  for (int iter = 0; iter < params_.max_iterations && !done; ++iter) {
+    const double s_end = hi_known ? s_hi : 1.0;
+    double prop = s_end;
+    int lim = -1;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      if (!near_[i]) continue;
+      bool ok = false;
+      const double r = root(static_cast<int>(i), s_lo_[i], s_lo, s_lo, s_end, &ok);
+      if (ok && r < prop) prop = r, lim = static_cast<int>(i);
+      if (hi_known && s_hi_[i].exact && !s_hi_[i].overlapping &&
+          s_hi_[i].d - thresholds_[i] < -tol_pen) {
+        // §5.7: the nearest point jumped; re-check from s_lo with the new nearest point.
+        const double r2 = root(static_cast<int>(i), s_hi_[i], s_hi, s_lo, s_hi, &ok);
+        if (ok && r2 < prop) prop = r2, lim = static_cast<int>(i);
+      }
+    }
+    if (hi_known && prop >= s_hi) {
+      prop = 0.5 * (s_lo + s_hi);  // unreliable distance at s_hi (overlap): bisect
+      lim = -1;
+    }
+    if (prop - s_lo <= 1e-13) {
+      if (lim >= 0) blocking = lim;
+      done = true;
+      break;
+    }
+    configure(prop);
+    evaluate_units(Xs_, s_try_, false);
+    int worst = -1;
+    if (feasible(s_try_, &worst)) {
+      s_lo = prop;
+      for (std::size_t i = 0; i < units_.size(); ++i) {
+        if (near_[i]) s_lo_[i] = s_try_[i];
+      }
+      if (s_lo >= 1.0) {
+        done = true;
+      } else if (lim >= 0 && s_lo_[lim].d - thresholds_[lim] <= tol_c) {
+        blocking = lim;
+        done = true;
+      } else if (hi_known && s_hi - s_lo <= 1e-13) {
+        done = true;
+      }
+    } else {
+      s_hi = prop;
+      hi_known = true;
+      for (std::size_t i = 0; i < units_.size(); ++i) {
+        if (near_[i]) s_hi_[i] = s_try_[i];
+      }
+      if (blocking < 0 || s_hi - s_lo <= 1e-13) blocking = worst;
+      if (s_hi - s_lo <= 1e-13) done = true;
+    }
+  }
+  if (s_lo < 1.0 && blocking < 0) {
+    // Ran out of iterations: the last infeasible unit, else the closest near unit.
+    double best = kInf;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      if (near_[i] && s_lo_[i].exact && s_lo_[i].d - thresholds_[i] < best) {
+        best = s_lo_[i].d - thresholds_[i];
+        blocking = static_cast<int>(i);
+      }
+    }
+  }
+  // Unwanted collisions refuse the whole motion (§5.6).
+  if (s_lo < 1.0 && blocking >= 0 && !units_[blocking].wanted) {
+    result_.status = StepStatus::refused_unwanted_collision;
+    result_.blocking_1 = bodies_[units_[blocking].moving_body].name;
+    result_.blocking_2 = bodies_[units_[blocking].env_body].name;
+    collect_contacts(X0_, state_now_);
+    return finish(0.0);
+  }
+  for (std::size_t k = 0; k < nf; ++k) {
+    frames_[k].X_WF = s_lo >= 1.0 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_lo));
+  }
+  configure(s_lo);
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    if (near_[i]) {
+      state_now_[i] = s_lo_[i];
+    } else {
+      // Far pairs were not evaluated: keep a certified lower bound for the next step.
+      UnitState& st = state_now_[i];
+      st.lb = (st.exact ? st.d : st.lb) - bounds_[i] * s_lo;
+      st.exact = false;
+    }
+  }
+  state_now_valid_ = true;
+  if (s_lo < 1.0) {
+    result_.status = StepStatus::stopped_at_contact;
+    if (blocking >= 0) {
+      result_.blocking_1 = bodies_[units_[blocking].moving_body].name;
+      result_.blocking_2 = bodies_[units_[blocking].env_body].name;
+    }
+  }
+  for (std::size_t k = 0; k < nf; ++k) Xs_[k] = frames_[k].X_WF;
+  collect_contacts(Xs_, state_now_);
+
+  // §5.5 realignment of the held object's upgraded contacts.
+  if (params_.realign && held_body_ >= 0) {
+    const Body& mb = bodies_[held_body_];
+    Pose X_WE_new = frames_[mb.frame].X_WF;
+    bool any = false;
+    for (const Contact& c : result_.contacts) {
+      if (c.f1.object != held_body_ || c.misalignment_rad <= 1e-12) continue;
+      const Pose correction_prev = X_WE_new * frames_[mb.frame].X_WF.inverse();
+      Contact moved = c;
+      moved.pivot_W = correction_prev * c.pivot_W;
+      const Pose X_WM = X_WE_new * mb.X_FB;
+      const Pose corr = realignment(mb.shape, X_WM, bodies_[c.f2.object].shape,
+                                    body_pose(c.f2.object), moved);
+      X_WE_new = corr * X_WE_new;
+      any = true;
+    }
+    if (any) {
+      for (std::size_t k = 0; k < nf; ++k) Xs_[k] = frames_[k].X_WF;
+      Xs_[mb.frame] = X_WE_new;
+      evaluate_units(Xs_, s_try_, false);
+      int worst = -1;
+      if (feasible(s_try_, &worst)) {
+        frames_[mb.frame].X_WF = X_WE_new;
+        for (std::size_t i = 0; i < units_.size(); ++i) {
+          if (near_[i]) state_now_[i] = s_try_[i];
+        }
+        collect_contacts(Xs_, state_now_);
+        result_.realigned = true;
+      }
+    }
+  }
+  if (penetration_at_start) result_.penetration = true;
+  return finish(s_lo);
+}
+
+void World::collect_contacts(const std::vector<Pose>& X_WF, const std::vector<UnitState>& state) {
+  result_.contacts.clear();
+  const double limit = params_.epsilon_m + params_.contact_tolerance_m;
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    const Unit& u = units_[i];
+    const UnitState& st = state[i];
+    if (u.wanted && st.exact && !st.overlapping && st.d <= limit && st.d > 0) {
+      const Body& M = bodies_[u.moving_body];
+      const Body& O = bodies_[u.env_body];
+      const Pose X_WM = piece_pose(u.moving_body, X_WF);
+      const Pose X_WO = piece_pose(u.env_body, X_WF);
+      const Vector3 toward_M = (st.pA - st.pB) / st.d;
+      double mis = 0;
+      Feature f1 = M.shape.is_convex()
+                       ? support_feature(M.shape, X_WM, -toward_M, params_.contact, &mis)
+                       : located_feature(M.shape, X_WM, st.pA, -toward_M, params_.contact, &mis);
+      Feature f2 = O.shape.is_convex()
+                       ? support_feature(O.shape, X_WO, toward_M, params_.contact, &mis)
+                       : located_feature(O.shape, X_WO, st.pB, toward_M, params_.contact, &mis);
+      f1.object = u.moving_body;
+      f2.object = u.env_body;
+      result_.contacts.push_back(make_contact(M.shape, X_WM, f1, O.shape, X_WO, f2, toward_M,
+                                              st.d, st.pA, params_.contact));
+    }
+    const bool last_of_pair = i + 1 == units_.size() || units_[i + 1].moving_body != u.moving_body ||
+                              units_[i + 1].env_body != u.env_body;
+    if (last_of_pair) {
+      if (result_.contacts.size() - begin > 1) {
+        scratch_contacts_.assign(result_.contacts.begin() + static_cast<long>(begin), result_.contacts.end());
+        merge_concave_contacts(bodies_[u.moving_body].shape, piece_pose(u.moving_body, X_WF),
+                               bodies_[u.env_body].shape, piece_pose(u.env_body, X_WF),
+                               params_.contact, scratch_contacts_);
+        result_.contacts.resize(begin);
+        result_.contacts.insert(result_.contacts.end(), scratch_contacts_.begin(), scratch_contacts_.end());
+      }
+      begin = result_.contacts.size();
+    }
+  }
+}
+
+const StepResult& World::finish(double fraction) {
+  result_.fraction = fraction;
+  result_.X_WE = X_WE();
+  result_.constraints.clear();
+  for (const auto& c : result_.contacts) {
+    result_.constraints.push_back(make_constraint(c, result_.X_WE.translation()));
+  }
+  result_.min_distance_m = kInf;
+  bool penetration = result_.penetration;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    const UnitState& st = state_now_[i];
+    if (!st.exact) continue;
+    result_.min_distance_m = std::min(result_.min_distance_m, st.overlapping ? 0.0 : st.d);
+    if (st.overlapping || st.d < thresholds_[i] - params_.penetration_tolerance_m) penetration = true;
+  }
+  result_.penetration = penetration;
+  result_.distance_queries = queries_;
+  return result_;
+}
+
+}  // namespace teleprog::world

@@ -1,0 +1,184 @@
+#pragma once
+// The operator station's virtual world (seed §5): a kinematic simulation in which only the slave's
+// moving bodies move (§5.2): the held object (MO) and the gripper/arm pieces attached to moving
+// frames. One step applies a commanded motion only as far as it is allowed (§5.4, §5.7): the
+// smallest contact coefficient t over all monitored pairs wins, wanted collisions stop exactly at
+// d = epsilon and yield contacts and constraints (§5.5, §5.6), unwanted collisions refuse the
+// motion and name both objects.
+//
+// World::step is a plain function of the world state: no threads, clocks or printing; after the
+// first steps it does not allocate unless the number of contacts grows.
+
+#include "common/geometry/displacement.h"
+#include "operator_station/world/contact.h"
+#include "operator_station/world/distance.h"
+#include "operator_station/world/motion.h"
+#include "operator_station/world/scene.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace teleprog::world {
+
+struct WorldParams {
+  double epsilon_m = 1e-4;            ///< §5.4 contact envelope: in contact when d <= epsilon
+  double unwanted_epsilon_m = 1e-4;   ///< envelope for unwanted pairs (a safety margin)
+  double contact_tolerance_m = 1e-7;  ///< |d - epsilon| below this counts as "at contact"
+  double penetration_tolerance_m = 1e-9;  ///< d >= epsilon - this is never violated
+  ContactTolerances contact;          ///< §5.5 upgrade tolerances
+  bool realign = true;                ///< §5.5 remove misalignment of upgraded contacts
+  int max_iterations = 60;            ///< per step (bisection steps included)
+  DistanceEngine::Options distance;
+};
+
+enum class StepStatus {
+  ok,                          ///< the whole motion was applied (t = 1)
+  stopped_at_contact,          ///< a wanted pair reached d = epsilon: fraction t < 1 applied
+  refused_unwanted_collision,  ///< an unwanted pair would collide: no motion (t = 0)
+  invalid_command,             ///< non-finite commanded pose: no motion
+};
+const char* to_string(StepStatus s);
+
+struct StepResult {
+  StepStatus status = StepStatus::ok;
+  Pose X_WE = Pose::Identity();  ///< achieved end-effector pose (after realignment)
+  double fraction = 1.0;         ///< contact coefficient t applied, in [0, 1]
+  std::vector<Contact> contacts;      ///< wanted contacts after the step
+  ConstraintSet constraints;          ///< Eq. 11, one per contact
+  std::string blocking_1, blocking_2;  ///< the pair that limited t (moving body, environment)
+  double min_distance_m = 0;  ///< smallest certified distance over evaluated monitored pairs
+  bool penetration = false;   ///< a monitored pair is below epsilon - tolerance (never expected)
+  bool realigned = false;     ///< §5.5 realignment adjusted the pose
+  int distance_queries = 0;   ///< narrow-phase distance calls in this step
+};
+
+class World {
+ public:
+  using FrameId = int;
+  static constexpr FrameId kEndEffector = 0;
+
+  /// The scene's objects become the environment; X_WE is the initial end-effector pose.
+  /// @throws std::invalid_argument on a non-finite pose.
+  World(Scene scene, const WorldParams& params, const Pose& X_WE = Pose::Identity());
+
+  const WorldParams& params() const { return params_; }
+  const Scene& scene() const { return scene_; }
+
+  // ---- moving frames and bodies ----
+  /// Adds a frame moved by the caller (e.g. a PUMA link frame); returns its id.
+  FrameId add_frame(const std::string& name, const Pose& X_WF);
+  const Pose& frame_pose(FrameId f) const { return frames_.at(f).X_WF; }
+  const Pose& X_WE() const { return frames_[kEndEffector].X_WF; }
+  /// Moves frames without any collision check (initialisation, teleport).
+  void set_frame_pose(FrameId f, const Pose& X_WF);
+  /// Adds a moving body made of convex pieces (in the body frame B) attached to frame f at X_FB
+  /// (a robot link, the gripper). @throws std::invalid_argument on a duplicate name or a
+  /// non-convex piece.
+  void add_moving_body(const std::string& name, FrameId f, const Pose& X_FB,
+                       const std::vector<Polyhedron>& pieces);
+  /// Attaches scene object `name` rigidly to E at its current relative pose: it becomes MO.
+  /// @throws std::invalid_argument when unknown or fixed.
+  void grasp(const std::string& name);
+  /// Detaches the held object where it is.
+  void release();
+  const std::string& held() const { return held_name_; }
+
+  // ---- monitored pairs (§5.6) ----
+  /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). Pairs
+  /// that do not involve exactly one moving body are inactive. @throws std::invalid_argument
+  /// naming an unknown body.
+  void set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted);
+  /// Default lists: held object vs every environment object is wanted, every other moving body
+  /// vs every environment object is unwanted. Used when neither the scene nor set_monitoring
+  /// gave lists.
+  void use_default_monitoring();
+
+  // ---- stepping ----
+  /// Moves E towards X_WE_commanded (and the extra frames towards X_WF_commanded[i] for frames
+  /// 1..n, when given) as far as allowed. The result stays valid until the next call.
+  const StepResult& step(const Pose& X_WE_commanded, const std::vector<Pose>& X_WF_commanded = {});
+  /// Same with an incremental displacement of E given in E (seed Eq. 2).
+  const StepResult& step(const geometry::Displacement& delta_E);
+  /// Contacts at the current pose without moving (e.g. initial contacts).
+  const StepResult& evaluate();
+
+  // ---- inspection ----
+  std::size_t body_count() const { return bodies_.size(); }
+  const std::string& body_name(int body) const { return bodies_.at(body).name; }
+  /// Pose of a body in W now.
+  Pose body_pose(int body) const;
+  /// The B-rep whose feature indices contacts refer to.
+  const Polyhedron& body_shape(int body) const { return bodies_.at(body).shape; }
+  int find_body(const std::string& name) const;
+  const DistanceEngine& distance_engine() const { return engine_; }
+
+  /// Narrow-phase pairs of the last step with their poses (for benchmarks: the same FCL calls).
+  struct PairPose {
+    int shape_a, shape_b;
+    Pose X_WA, X_WB;
+  };
+  const std::vector<PairPose>& last_queries() const { return last_queries_; }
+  void record_queries(bool on) { record_queries_ = on; }
+
+ private:
+  struct Frame {
+    std::string name;
+    Pose X_WF;
+  };
+  struct Body {
+    std::string name;
+    int frame = -1;  // -1: environment (fixed in W for the step)
+    Pose X_FB = Pose::Identity();  // frame -1: X_WB
+    Polyhedron shape;
+    std::vector<int> pieces;  // engine handles
+    int scene_object = -1;
+  };
+  struct Unit {  // one monitored piece pair
+    int moving_body = -1, env_body = -1;
+    int moving_shape = -1, env_shape = -1;  // engine handles
+    bool wanted = true;
+    GjkWarmStart warm;
+  };
+  struct UnitState {
+    bool exact = false;    // d and points valid at this configuration
+    double d = 0, lb = 0;  // distance (exact) and certified lower bound
+    bool overlapping = false;
+    Vector3 pA = Vector3::Zero(), pB = Vector3::Zero();
+  };
+
+  void rebuild_units();
+  Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;
+  void evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all);
+  void collect_contacts(const std::vector<Pose>& X_WF, const std::vector<UnitState>& state);
+  const StepResult& finish(double fraction);
+
+  Scene scene_;
+  WorldParams params_;
+  DistanceEngine engine_;
+  std::vector<Frame> frames_;
+  std::vector<Body> bodies_;
+  std::string held_name_;
+  int held_body_ = -1;
+
+  std::vector<NamePair> wanted_names_, unwanted_names_;
+  bool explicit_monitoring_ = false;
+  bool units_dirty_ = true;
+  std::vector<Unit> units_;
+  std::vector<UnitState> state_now_;  // at the current configuration
+  bool state_now_valid_ = false;
+
+  // scratch (kept to avoid allocation in step)
+  std::vector<Twist> twists_;
+  std::vector<Pose> X0_, X1_, Xs_;
+  std::vector<UnitState> s_lo_, s_try_, s_hi_;
+  std::vector<double> thresholds_, bounds_;
+  std::vector<char> near_;
+  std::vector<Contact> scratch_contacts_;
+  StepResult result_;
+  std::vector<PairPose> last_queries_;
+  bool record_queries_ = false;
+  int queries_ = 0;
+};
+
+}  // namespace teleprog::world

@@ -1,0 +1,166 @@
+// Scene loading (seed §5.1, §4.7): the example scenario, and bad input rejected at load with the
+// file, the field and the reason.
+#include "operator_station/world/scene.h"
+#include "operator_station/world/world.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace teleprog::world {
+namespace {
+
+Scene load_text(const std::string& yaml) {
+  const config::Document doc = config::load_string(yaml, "scene.yaml");
+  return load_scene(doc.root()["scene"], TELEPROG_BINARY_DIR);
+}
+
+// Expects a config::Error whose message contains `file:line` context, `field` and `reason`.
+void expect_rejected(const std::string& yaml, const std::string& field, const std::string& reason) {
+  try {
+    load_text(yaml);
+    ADD_FAILURE() << "expected config::Error for " << field;
+  } catch (const config::Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("scene.yaml:", 0), 0u) << what;
+    EXPECT_GT(e.line(), 0) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << what;
+  }
+}
+
+const char* kCube =
+    "vertices_m: [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[0,0,1],[1,0,1],[0,1,1],[1,1,1]]\n";
+
+std::string mesh_object(const std::string& faces, const std::string& extra = "") {
+  return std::string("scene:\n  objects:\n    - name: thing\n      shape:\n        type: mesh\n        ") +
+         kCube + "        faces: " + faces + "\n" + extra;
+}
+
+const std::string kCubeFaces = "[[0,2,3,1],[4,5,7,6],[0,1,5,4],[2,6,7,3],[0,4,6,2],[1,3,7,5]]";
+
+TEST(SceneLoad, TheExampleScenarioLoadsTableWallAndBlock) {
+  const Scene s =
+      load_scene_file(std::string(TELEPROG_SOURCE_DIR) + "/scenarios/examples/world_check_example.yaml");
+  ASSERT_EQ(s.objects.size(), 3u);
+  const Object* block = s.find("block");
+  ASSERT_NE(block, nullptr);
+  EXPECT_FALSE(block->fixed);
+  EXPECT_TRUE(block->movable);
+  EXPECT_DOUBLE_EQ(*block->mass_kg, 0.2);
+  EXPECT_DOUBLE_EQ(block->friction, 0.6);
+  EXPECT_EQ(block->shape.faces().size(), 6u);
+  EXPECT_TRUE(s.find("table")->fixed);
+  ASSERT_EQ(s.wanted.size(), 2u);
+  EXPECT_EQ(s.wanted[1].second, "wall");
+  // The block rests 0.1 mm above the table: an initial face/face contact.
+  World w(s, WorldParams{}, block->X_WO);
+  w.grasp("block");
+  const StepResult& r = w.evaluate();
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_EQ(r.contacts[0].type, ContactType::face_face);
+  EXPECT_EQ(w.body_name(r.contacts[0].f2.object), "table");
+}
+
+TEST(SceneLoad, AnInlineMeshWithOutwardFacesLoads) {
+  const Scene s = load_text(mesh_object(kCubeFaces));
+  EXPECT_EQ(s.objects[0].shape.faces().size(), 6u);
+  EXPECT_EQ(s.objects[0].pieces.size(), 1u);
+}
+
+TEST(SceneLoad, UnknownShapeTypesAreRejected) {
+  expect_rejected("scene:\n  objects:\n    - name: ball\n      shape: {type: sphere, radius_m: 1}\n",
+                  "objects[0].shape.type", "unknown shape type 'sphere' (expected box, convex or mesh)");
+}
+
+TEST(SceneLoad, NanAndInfinitePosesAreRejected) {
+  expect_rejected("scene:\n  objects:\n    - name: b\n      shape: {type: box, size_m: [1,1,1]}\n"
+                  "      pose: {xyz_m: [0, .nan, 0]}\n",
+                  "objects[0].pose.xyz_m", "finite");
+  expect_rejected("scene:\n  objects:\n    - name: b\n      shape: {type: box, size_m: [1,1,1]}\n"
+                  "      pose: {rpy_rad: [0, 0, .inf]}\n",
+                  "objects[0].pose.rpy_rad", "finite");
+}
+
+TEST(SceneLoad, OpenMeshesAreRejected) {
+  expect_rejected(mesh_object("[[0,2,3,1],[4,5,7,6],[0,1,5,4],[2,6,7,3],[0,4,6,2]]"),
+                  "objects[0].shape", "the mesh is not closed");
+}
+
+TEST(SceneLoad, InwardNormalsAreRejected) {
+  expect_rejected(mesh_object("[[1,3,2,0],[6,7,5,4],[4,5,1,0],[3,7,6,2],[2,6,4,0],[5,7,3,1]]"),
+                  "objects[0].shape", "face normals point inward");
+}
+
+TEST(SceneLoad, DegenerateFacesAreRejected) {
+  expect_rejected(mesh_object("[[0,2,3,1],[4,5,7,6],[0,1,5,4],[2,6,7,3],[0,4,6,2],[1,3,7,5],[0,0,1]]"),
+                  "objects[0].shape", "degenerate face");
+}
+
+TEST(SceneLoad, NonManifoldMeshesAreRejected) {
+  expect_rejected(mesh_object(kCubeFaces.substr(0, kCubeFaces.size() - 1) + ",[0,2,3,1]]"),
+                  "objects[0].shape", "non-manifold");
+}
+
+TEST(SceneLoad, AConvexDeclarationThatIsNotConvexIsRejected) {
+  expect_rejected("scene:\n  objects:\n    - name: b\n      shape:\n        type: convex\n        "
+                  "vertices_m: [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[0,0,1],[1,0,1],[0,1,1],[1,1,1],"
+                  "[0.5,0.5,0.5]]\n",
+                  "objects[0].shape", "the shape declared convex is not convex");
+  // An L-shaped prism declared convex.
+  const std::string l_shape =
+      "scene:\n  objects:\n    - name: l\n      shape:\n        type: mesh\n        convex: true\n"
+      "        vertices_m: [[0,0,0],[2,0,0],[2,1,0],[1,1,0],[1,2,0],[0,2,0],"
+      "[0,0,1],[2,0,1],[2,1,1],[1,1,1],[1,2,1],[0,2,1]]\n"
+      "        faces: [[0,5,4,3,2,1],[6,7,8,9,10,11],[0,1,7,6],[1,2,8,7],[2,3,9,8],[3,4,10,9],"
+      "[4,5,11,10],[5,0,6,11]]\n";
+  expect_rejected(l_shape, "objects[0].shape.convex", "declared convex but is not");
+  // The same without the declaration needs a convex decomposition ...
+  std::string undeclared = l_shape;
+  undeclared.erase(undeclared.find("        convex: true\n"), 21);
+  expect_rejected(undeclared, "objects[0].shape", "give its convex decomposition in 'pieces'");
+  // ... and loads with one.
+  const Scene s = load_text(undeclared +
+                            "      pieces:\n        - {type: box, size_m: [2, 1, 1], pose: {xyz_m: [1, 0.5, 0.5]}}\n"
+                            "        - {type: box, size_m: [1, 1, 1], pose: {xyz_m: [0.5, 1.5, 0.5]}}\n");
+  EXPECT_EQ(s.objects[0].pieces.size(), 2u);
+  EXPECT_FALSE(s.objects[0].shape.is_convex());
+}
+
+TEST(SceneLoad, PiecesThatDoNotCoverTheShapeAreRejected) {
+  expect_rejected(mesh_object(kCubeFaces, "      pieces:\n        - {type: box, size_m: [0.5, 1, 1]}\n"),
+                  "objects[0].pieces", "the pieces cover only");
+}
+
+TEST(SceneLoad, MissingObjFilesAndOtherFormatsAreRejected) {
+  expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: nowhere.obj}\n",
+                  "objects[0].shape.file", "cannot open the OBJ file");
+  expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: part.stl}\n",
+                  "objects[0].shape.file", "unsupported mesh format '.stl'");
+}
+
+TEST(SceneLoad, AnObjFileNextToTheScenarioLoads) {
+  std::ofstream(std::string(TELEPROG_BINARY_DIR) + "/scene_test_tetra.obj")
+      << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  const Scene s = load_text(
+      "scene:\n  objects:\n    - name: t\n      shape: {type: mesh, file: scene_test_tetra.obj, "
+      "scale: 0.1, convex: true}\n");
+  EXPECT_NEAR(s.objects[0].shape.volume_m3(), 0.001 / 6, 1e-15);
+}
+
+TEST(SceneLoad, FlagsNamesAndKeysAreChecked) {
+  const std::string box = "      shape: {type: box, size_m: [1,1,1]}\n";
+  expect_rejected("scene:\n  objects:\n    - name: b\n" + box + "      fixed: true\n      movable: true\n",
+                  "objects[0].fixed", "cannot be fixed and movable");
+  expect_rejected("scene:\n  objects:\n    - name: b\n" + box + "    - name: b\n" + box,
+                  "objects[1].name", "duplicate object name 'b'");
+  expect_rejected("scene:\n  objects:\n    - name: b\n" + box + "      colour: red\n",
+                  "objects[0].colour", "unknown key 'colour'");
+  expect_rejected("scene:\n  objects:\n    - name: b\n      shape: {type: box, size_m: [1,0,1]}\n",
+                  "objects[0].shape.size_m", "box sides must be positive");
+  expect_rejected("scene:\n  objects:\n    - name: b\n" + box + "  wanted: [[b, b]]\n",
+                  "wanted[0]", "two different objects");
+}
+
+}  // namespace
+}  // namespace teleprog::world

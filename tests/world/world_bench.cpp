@@ -1,0 +1,191 @@
+// One world step (collision check + contact determination), median and p99, side by side with the
+// bare FCL distance calls for the same pairs at the same poses:
+//  (a) a held block sliding in contact with a table and a wall (two face/face contacts);
+//  (b) 30 objects whose convex pieces have up to 500 vertices, the held block lifted off and
+//      pressed back onto one of them (every other step stops at contact and classifies it), plus 6 stand-in link boxes on moving frames, three of them 0.5 mm from an object.
+// Run: build-world/bin/tp_world_bench   (one core; counters in microseconds)
+#include "operator_station/world/world.h"
+#include "test_shapes.h"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace {
+
+using namespace teleprog::world;
+using test::make;
+using Clock = std::chrono::steady_clock;
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+struct Bench {
+  std::unique_ptr<World> world;
+  std::vector<int> links;  // frame ids
+  std::vector<Pose> link0;
+  Pose E0;
+};
+
+Bench make_a() {
+  Scene s;
+  s.objects.push_back(test::object("table", Polyhedron::box({1, 1, 0.1}), make({0, 0, -0.05})));
+  s.objects.push_back(test::object("wall", Polyhedron::box({0.1, 1, 1}), make({0.5, 0, 0.5})));
+  const double eps = 1e-4;
+  const Pose X = make({0.45 - 0.05 - eps, 0, 0.05 + eps});
+  s.objects.push_back(test::object("block", Polyhedron::box({0.1, 0.1, 0.1}), X, false));
+  Bench b;
+  b.world = std::make_unique<World>(s, WorldParams{}, X);
+  b.world->grasp("block");
+  b.E0 = X;
+  return b;
+}
+
+Bench make_b() {
+  std::mt19937 rng(2026);
+  Scene s;
+  for (int i = 0; i < 30; ++i) {
+    const Polyhedron P = test::random_convex(rng, 500, 0.04);
+    const double x = 0.25 * (i % 6), y = 0.25 * (i / 6);
+    // Rest every object on z = 0 (its lowest vertex).
+    double zmin = 1e9;
+    for (const auto& v : P.vertices()) zmin = std::min(zmin, v.z());
+    s.objects.push_back(test::object("obj" + std::to_string(i), P, make({x, y, -zmin})));
+  }
+  // The block rests (face/face is not possible on a round hull: vertex/face) on obj0's top.
+  const Object& o0 = s.objects[0];
+  double top = -1e9;
+  for (const auto& v : o0.shape.vertices()) top = std::max(top, (o0.X_WO * v).z());
+  Pose X = make({o0.X_WO.translation().x(), o0.X_WO.translation().y(), top + 0.03 + 1e-3});
+  const Polyhedron cube = Polyhedron::box({0.06, 0.06, 0.06});
+  X.translation().z() -= exact_convex_distance(cube, X, o0.shape, o0.X_WO).distance_m - 1e-4;
+  s.objects.push_back(test::object("block", cube, X, false));
+  Bench b;
+  b.world = std::make_unique<World>(s, WorldParams{}, X);
+  b.world->grasp("block");
+  b.E0 = X;
+  // Six stand-in link boxes; links 1, 3, 5 hang 0.25 mm above objects 7, 14, 21 (within one
+  // step's reach, so they get narrow-phase checks every step).
+  for (int k = 0; k < 6; ++k) {
+    const int target = 7 * ((k + 1) / 2);
+    const Object& o = s.objects[target];
+    double ztop = -1e9;
+    for (const auto& v : o.shape.vertices()) ztop = std::max(ztop, (o.X_WO * v).z());
+    const Pose XF = k % 2 == 1 ? make({o.X_WO.translation().x(), o.X_WO.translation().y(), ztop + 0.05 + 2.5e-4})
+                               : make({0.125 + 0.25 * k, 0.6, 0.5});
+    const int f = b.world->add_frame("link" + std::to_string(k) + "_frame", XF);
+    b.world->add_moving_body("link" + std::to_string(k), f, Pose::Identity(), {Polyhedron::box({0.04, 0.04, 0.1})});
+    b.links.push_back(f);
+    b.link0.push_back(XF);
+  }
+  b.world->use_default_monitoring();
+  return b;
+}
+
+void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
+  World& w = *b.world;
+  w.record_queries(true);
+  std::vector<double> step_us, bare_us, all_us;
+  std::vector<Pose> link_cmd(b.links.size());
+  const DistanceEngine& engine = w.distance_engine();
+  long long i = 0;
+  double status_count[4] = {0, 0, 0, 0};
+  std::size_t contacts = 0;
+  int queries = 0;
+  for (auto _ : state) {
+    // Absolute targets (no drift): slide to y = +-0.1 mm around the start pose, keeping the
+    // contacts in (a); in (b) alternate a lift of press_m with a press press_m/4 below contact,
+    // so every other step stops at contact. The links sway +-0.1 mm along x.
+    const double phase = (i % 2 == 0) ? 1.0 : -1.0;
+    Pose cmd = b.E0;
+    cmd.translation().y() += 1e-4 * phase;
+    cmd.translation().z() += phase > 0 ? press_m : -0.25 * press_m;
+    for (std::size_t k = 0; k < b.links.size(); ++k) {
+      link_cmd[k] = b.link0[k];
+      if (move_links) link_cmd[k].translation().x() += 1e-4 * phase;
+    }
+    const auto t0 = Clock::now();
+    const StepResult& r = w.step(cmd, link_cmd);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(r.fraction);
+    contacts = r.contacts.size();
+    status_count[static_cast<int>(r.status)]++;
+    queries = r.distance_queries;
+    // The same FCL calls, bare.
+    Eigen::Vector3d pa, pb;
+    double sink = 0;
+    const auto t2 = Clock::now();
+    for (const auto& q : w.last_queries()) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
+    const auto t3 = Clock::now();
+    benchmark::DoNotOptimize(sink);
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    state.SetIterationTime(us * 1e-6);
+    step_us.push_back(us);
+    bare_us.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    ++i;
+  }
+  state.counters["step_median_us"] = percentile(step_us, 0.5);
+  state.counters["step_p99_us"] = percentile(step_us, 0.99);
+  state.counters["bare_fcl_median_us"] = percentile(bare_us, 0.5);
+  state.counters["bare_fcl_p99_us"] = percentile(bare_us, 0.99);
+  state.counters["ratio_median"] = percentile(step_us, 0.5) / percentile(bare_us, 0.5);
+  state.counters["ratio_p99"] = percentile(step_us, 0.99) / percentile(bare_us, 0.99);
+  state.counters["fcl_calls_per_step"] = queries;
+  state.counters["contacts"] = static_cast<double>(contacts);
+  state.counters["steps_ok"] = status_count[0];
+  state.counters["steps_stopped"] = status_count[1];
+  state.counters["steps_refused"] = status_count[2];
+  state.counters["refined_fraction"] =
+      static_cast<double>(engine.stats().refined) / std::max<long long>(1, engine.stats().calls);
+}
+
+void BM_StepBlockTableWall(benchmark::State& state) {
+  Bench b = make_a();
+  run(state, b, false, 0.0);
+}
+
+void BM_Step30ObjectsPlusLinks(benchmark::State& state) {
+  Bench b = make_b();
+  run(state, b, true, 2e-4);
+}
+
+// Context: bare FCL distance for every monitored pair (no culling) in scene (b).
+void BM_BareFclAllMonitoredPairs30Objects(benchmark::State& state) {
+  Bench b = make_b();
+  World& w = *b.world;
+  const DistanceEngine& engine = w.distance_engine();
+  std::vector<std::pair<int, Pose>> moving, env;
+  for (std::size_t i = 0; i < w.body_count(); ++i) {
+    const std::string& n = w.body_name(static_cast<int>(i));
+    const bool is_moving = n == "block" || n.rfind("link", 0) == 0;
+    (is_moving ? moving : env).push_back({static_cast<int>(i), w.body_pose(static_cast<int>(i))});
+  }
+  // Shape handles follow body order (one piece each).
+  Eigen::Vector3d pa, pb;
+  std::vector<double> us;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    double sink = 0;
+    for (const auto& m : moving) {
+      for (const auto& e : env) sink += engine.bare_fcl_distance(m.first, m.second, e.first, e.second, &pa, &pb);
+    }
+    benchmark::DoNotOptimize(sink);
+    const double t = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    state.SetIterationTime(t * 1e-6);
+    us.push_back(t);
+  }
+  state.counters["median_us"] = percentile(us, 0.5);
+  state.counters["p99_us"] = percentile(us, 0.99);
+  state.counters["pairs"] = static_cast<double>(moving.size() * env.size());
+}
+
+BENCHMARK(BM_StepBlockTableWall)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step30ObjectsPlusLinks)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareFclAllMonitoredPairs30Objects)->UseManualTime()->Iterations(300)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

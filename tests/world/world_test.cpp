@@ -1,0 +1,222 @@
+// The world step (§5.4, §5.6, §5.7): stop exactly at d = epsilon, never penetrate, the smallest t
+// over all monitored pairs wins, unwanted collisions refuse the motion and name both objects, and
+// the Figure 5 tumbling sequence edge/face -> face/face -> edge/face without penetration.
+#include "operator_station/world/world.h"
+#include "test_shapes.h"
+
+#include <gtest/gtest.h>
+
+namespace teleprog::world {
+namespace {
+
+using test::make;
+constexpr double kPi = 3.14159265358979323846;
+
+const Polyhedron kBlock = Polyhedron::box({0.1, 0.1, 0.1});
+
+Scene table_wall_block(const Pose& X_WBlock) {
+  Scene s;
+  s.objects.push_back(test::object("table", Polyhedron::box({1, 1, 0.1}), make({0, 0, -0.05})));
+  s.objects.push_back(test::object("wall", Polyhedron::box({0.1, 1, 1}), make({0.5, 0, 0.5})));
+  s.objects.push_back(test::object("block", kBlock, X_WBlock, false));
+  return s;
+}
+
+// Exact certified reference distance of the block against every environment object.
+double min_exact_distance(const World& w) {
+  const int block = w.find_body("block");
+  double best = 1e9;
+  for (std::size_t b = 0; b < w.body_count(); ++b) {
+    if (static_cast<int>(b) == block || w.body_name(static_cast<int>(b)).rfind("link", 0) == 0) continue;
+    const ExactDistance d = exact_convex_distance(w.body_shape(block), w.body_pose(block),
+                                                  w.body_shape(static_cast<int>(b)),
+                                                  w.body_pose(static_cast<int>(b)));
+    best = std::min(best, d.overlapping ? -1.0 : d.distance_m);
+  }
+  return best;
+}
+
+// Contact is decided to 1e-9 m (penetration tolerance) and the stop lands within 1e-9 m of
+// epsilon: tolerances below are that bound.
+constexpr double kStopTol = 1e-9;
+
+TEST(WorldStep, AnApproachStopsExactlyAtEpsilonWithTheEq9Fraction) {
+  World w(table_wall_block(make({0, 0, 0.15})), WorldParams{}, make({0, 0, 0.15}));
+  w.grasp("block");
+  const double eps = w.params().epsilon_m;
+  const StepResult& r = w.step(make({0, 0, -0.05}));  // 0.2 m down; the gap is 0.1 m
+  EXPECT_EQ(r.status, StepStatus::stopped_at_contact);
+  // Eq. 9: t = -(d - eps) / delta_d with d = 0.1 and delta_d = -0.2.
+  EXPECT_NEAR(r.fraction, (0.1 - eps) / 0.2, 1e-12);
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+  EXPECT_EQ(r.blocking_1, "block");
+  EXPECT_EQ(r.blocking_2, "table");
+  EXPECT_FALSE(r.penetration);
+  // Pushing further in is refused entirely (t = 0) and the block stays at epsilon.
+  const StepResult& r2 = w.step(geometry::Displacement{{0, 0, -0.01}, {0, 0, 0}});
+  EXPECT_EQ(r2.status, StepStatus::stopped_at_contact);
+  EXPECT_NEAR(r2.fraction, 0.0, 1e-12);
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+  // Sliding along the table is free (t = 1) and keeps the contact.
+  const StepResult& r3 = w.step(geometry::Displacement{{0.02, 0.01, 0}, {0, 0, 0}});
+  EXPECT_EQ(r3.status, StepStatus::ok);
+  ASSERT_EQ(r3.contacts.size(), 1u);
+  EXPECT_EQ(r3.contacts[0].type, ContactType::face_face);
+}
+
+TEST(WorldStep, TheSmallestContactCoefficientOverAllPairsWins) {
+  // Block 0.08 m above the table and 0.1 m from the wall, commanded (0.3, 0, -0.2).
+  const Pose X0 = make({0.30, 0, 0.13});  // right face at x = 0.35, the wall face at 0.45
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  const double eps = w.params().epsilon_m;
+  const double t_table = (0.08 - eps) / 0.2, t_wall = (0.1 - eps) / 0.3;
+  const StepResult& r = w.step(make(X0.translation() + Vector3(0.3, 0, -0.2)));
+  EXPECT_NEAR(r.fraction, std::min(t_table, t_wall), 1e-12);
+  EXPECT_EQ(r.blocking_2, t_table < t_wall ? "table" : "wall");
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+}
+
+TEST(WorldStep, AnUnwantedCollisionRefusesTheMotionAndNamesBothObjects) {
+  const Pose X0 = make({0, 0, 0.3});
+  Scene scene = table_wall_block(make({0, 0, 0.3}));
+  World w(std::move(scene), WorldParams{}, X0);
+  w.grasp("block");
+  // A stand-in arm link hanging 0.15 m below E, 0.1 m wide: its bottom is 0.1 m above the table
+  // while the block's is 0.25 m above.
+  const World::FrameId link_frame = w.add_frame("link3_frame", make({0.2, 0, 0.25}));
+  w.add_moving_body("link3", link_frame, Pose::Identity(), {Polyhedron::box({0.1, 0.1, 0.2})});
+  w.set_monitoring({{"block", "table"}, {"block", "wall"}}, {{"link3", "table"}, {"link3", "wall"}});
+  const Pose link0 = w.frame_pose(link_frame);
+  const StepResult& r = w.step(make({0, 0, 0.1}), {make({0.2, 0, 0.05})});
+  EXPECT_EQ(r.status, StepStatus::refused_unwanted_collision);
+  EXPECT_EQ(r.blocking_1, "link3");
+  EXPECT_EQ(r.blocking_2, "table");
+  EXPECT_EQ(r.fraction, 0.0);
+  EXPECT_TRUE(w.X_WE().isApprox(X0, 0.0));  // frozen
+  EXPECT_TRUE(w.frame_pose(link_frame).isApprox(link0, 0.0));
+  // A motion that keeps the link clear is accepted.
+  const StepResult& ok = w.step(make({0, 0, 0.35}), {make({0.2, 0, 0.3})});
+  EXPECT_EQ(ok.status, StepStatus::ok);
+}
+
+TEST(WorldStep, AWantedContactBeforeTheUnwantedOneStopsWithoutRefusal) {
+  Scene scene = table_wall_block(make({0, 0, 0.3}));
+  World w(std::move(scene), WorldParams{}, make({0, 0, 0.3}));
+  w.grasp("block");
+  const World::FrameId f = w.add_frame("link3_frame", make({0.2, 0, 0.45}));
+  w.add_moving_body("link3", f, Pose::Identity(), {Polyhedron::box({0.1, 0.1, 0.1})});
+  w.set_monitoring({{"block", "table"}}, {{"link3", "table"}});
+  const StepResult& r = w.step(make({0, 0, -0.2}), {make({0.2, 0, -0.05})});
+  EXPECT_EQ(r.status, StepStatus::stopped_at_contact);
+  EXPECT_EQ(r.blocking_2, "table");
+  EXPECT_EQ(r.blocking_1, "block");
+}
+
+TEST(WorldStep, SeededRandomMotionsNeverPenetrate) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Pose X0 = make({0.3, 0.1, 0.08}, {0.2, 0.1, 0.3});
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  const double eps = w.params().epsilon_m;
+  int stops = 0;
+  for (int i = 0; i < 600; ++i) {
+    // Biased towards the table (-z) and the wall (+x) so that contacts happen often.
+    geometry::Displacement d;
+    d.t = Vector3(0.004 * u(rng) + 0.001, 0.004 * u(rng), 0.004 * u(rng) - 0.001);
+    d.r = Vector3(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng));
+    const Pose target = geometry::make_pose(
+        w.X_WE().linear() * geometry::to_pose(d).linear(), w.X_WE().translation() + d.t);
+    const StepResult& r = w.step(target);
+    stops += r.status == StepStatus::stopped_at_contact;
+    ASSERT_GE(min_exact_distance(w), eps - kStopTol) << "step " << i;
+    ASSERT_FALSE(r.penetration) << "step " << i;
+  }
+  EXPECT_GT(stops, 50);  // the sequence must really test contacts
+}
+
+TEST(WorldStep, TumblingABlockGoesEdgeFaceThenFaceFaceThenEdgeFaceWithoutPenetration) {
+  // Figure 5: the block rests on its bottom-left edge (along y at x = -0.05) tilted by 0.1 rad;
+  // the operator pivots it clockwise (seen from -y: right side down) about that edge.
+  const double eps = 1e-4;
+  const double tilt = 0.1;
+  const Vector3 left_edge(-0.05, 0, eps);
+  Pose X = make({0, 0, 0.05 + eps});
+  X = test::rotate_about(X, left_edge, Vector3::UnitY(), -tilt);  // right side up
+  World w(table_wall_block(X), WorldParams{}, X);
+  w.set_monitoring({{"block", "table"}}, {});
+  w.grasp("block");
+  EXPECT_EQ(w.evaluate().contacts.at(0).type, ContactType::edge_face);
+  std::vector<ContactType> seen;
+  auto record = [&](const StepResult& r) {
+    ASSERT_FALSE(r.penetration);
+    ASSERT_GE(min_exact_distance(w), eps - kStopTol);
+    ASSERT_EQ(r.contacts.size(), 1u);
+    if (seen.empty() || seen.back() != r.contacts[0].type) seen.push_back(r.contacts[0].type);
+  };
+  record(w.evaluate());
+  // (a)->(c): 0.035 rad per step about the left edge; the 3rd step is cut at face/face. (The
+  // remaining tilt after 2 steps, 0.03 rad, stays clear of the 0.01 rad upgrade tolerance.)
+  double fraction = 1;
+  for (int i = 0; i < 3; ++i) {
+    const StepResult& r = w.step(test::rotate_about(w.X_WE(), left_edge, Vector3::UnitY(), 0.035));
+    record(r);
+    fraction = r.fraction;
+  }
+  EXPECT_NEAR(fraction, (tilt - 2 * 0.035) / 0.035, 1e-6);  // t < 1 lands exactly on face/face
+  EXPECT_EQ(seen.back(), ContactType::face_face);
+  // (d)->(e): the pivot persists, now about the bottom-right edge: allowed, edge/face again.
+  const Vector3 right_edge(0.05, 0, eps);
+  for (int i = 0; i < 3; ++i) {
+    const StepResult& r = w.step(test::rotate_about(w.X_WE(), right_edge, Vector3::UnitY(), 0.03));
+    EXPECT_EQ(r.status, StepStatus::ok);
+    record(r);
+  }
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(seen[0], ContactType::edge_face);
+  EXPECT_EQ(seen[1], ContactType::face_face);
+  EXPECT_EQ(seen[2], ContactType::edge_face);
+  const StepResult& last = w.evaluate();
+  EXPECT_NEAR(last.contacts[0].p_W.x(), 0.05, 1e-9);  // the right edge's midpoint
+}
+
+TEST(WorldStep, AStepThatWouldJumpTheNearestPointIsResetAndCutAtTheNewContact) {
+  // §5.7 directly: pivoting about the contact edge keeps the old nearest point fixed (Eq. 8
+  // gives delta_d = 0), yet the full motion would drive the far edge 3 mm into the table.
+  const double eps = 1e-4;
+  const Vector3 left_edge(-0.05, 0, eps);
+  Pose X = test::rotate_about(make({0, 0, 0.05 + eps}), left_edge, Vector3::UnitY(), -0.01);
+  World w(table_wall_block(X), WorldParams{}, X);
+  w.grasp("block");
+  const StepResult& r = w.step(test::rotate_about(X, left_edge, Vector3::UnitY(), 0.04));
+  EXPECT_EQ(r.status, StepStatus::stopped_at_contact);
+  EXPECT_NEAR(r.fraction, 0.25, 1e-6);
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_EQ(r.contacts[0].type, ContactType::face_face);
+}
+
+TEST(WorldStep, NonFiniteCommandsAreRejectedWithoutMotion) {
+  World w(table_wall_block(make({0, 0, 0.2})), WorldParams{}, make({0, 0, 0.2}));
+  w.grasp("block");
+  Pose bad = make({0, 0, 0.1});
+  bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(w.step(bad).status, StepStatus::invalid_command);
+  EXPECT_TRUE(w.X_WE().isApprox(make({0, 0, 0.2}), 0.0));
+}
+
+TEST(WorldMonitoring, UnknownNamesInTheCollisionListsAreRejected) {
+  World w(table_wall_block(make({0, 0, 0.2})), WorldParams{}, make({0, 0, 0.2}));
+  try {
+    w.set_monitoring({{"block", "tabel"}}, {});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown object 'tabel' in the wanted collision list"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace teleprog::world
