@@ -1,0 +1,196 @@
+#pragma once
+// A scenario file (ARCHITECTURE.md §4) as plain description structs, for the remote workcell:
+// the robot file, the operator's *model* of the objects (`scene:`, schema docs/scene_schema.md,
+// the same field names as operator_station/world/scene.cpp), the remote *truth* (pose offsets of
+// modelled objects, objects the model lacks, modelled objects that are absent), and the
+// `workcell:` parameters (symbolic force values of App. B.5, safety limits, compliant wrist,
+// sensor noise, rates). `task:` and `plan:` are kept as raw config nodes for later readers.
+//
+// These structs only describe; they build no B-rep (the station does that from the same file) and
+// check only what the workcell needs (positive sizes, finite numbers, known keys, index ranges).
+// Frames: W world, O object, S shape (a shape's own `pose` inside O). Units: SI, radians.
+//
+//   scenario.yaml
+//     robot: ../configs/robots/puma560.yaml      # path relative to the scenario file, or an
+//                                                # inline robot map (common/robot schema)
+//     scene:  {objects: [...], wanted: [...], unwanted: [...]}
+//     truth:
+//       offsets:  [{object: block, dxyz_m: [0.01, 0, 0], drpy_rad: [0, 0, 0.05]}]
+//       extra_objects: [ ...same schema as scene objects... ]
+//       absent: [name, ...]
+//     workcell: {forces_N: {...}, safety: {...}, wrist: {...}, sensor: {...}, gripper: {...},
+//                rates_hz: {...}, tolerances: {...}}
+//     task: ...   plan: ...                      # raw
+
+#include "common/config/config.h"
+#include "common/geometry/pose.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace teleprog::scenario {
+
+enum class ShapeType { kBox, kConvex, kMesh };
+
+/// One shape as the file gives it, in the object frame O. For kBox: size_m (full side lengths,
+/// centred on the shape frame). For kConvex: vertices_m (the hull of the points). For kMesh:
+/// vertices_m and faces (from the inline lists or read from the .obj file, scaled), convex flag.
+/// X_OS is the shape's `pose` inside the object (identity when absent); vertices are NOT
+/// pre-transformed by it.
+struct Shape {
+  ShapeType type = ShapeType::kBox;
+  geometry::Vector3 size_m = geometry::Vector3::Zero();
+  std::vector<geometry::Vector3> vertices_m;
+  std::vector<std::vector<int>> faces;
+  std::string mesh_file;  ///< resolved path of the .obj ("" when inline or not a mesh)
+  double scale = 1.0;
+  bool convex = false;    ///< true for box and convex; the mesh's `convex` flag otherwise
+  geometry::Pose X_OS = geometry::Pose::Identity();
+
+  /// Vertices in the object frame O (box corners for kBox), X_OS applied.
+  std::vector<geometry::Vector3> vertices_in_object() const;
+};
+
+/// One object of `scene.objects` (or `truth.extra_objects`).
+struct Object {
+  std::string name;
+  geometry::Pose X_WO = geometry::Pose::Identity();
+  Shape shape;
+  std::vector<Shape> pieces;  ///< convex decomposition; empty means {shape}
+  bool fixed = true;
+  bool movable = false;
+  bool pushable = false;
+  double friction = 0.5;      ///< Coulomb coefficient
+  std::optional<double> mass_kg;
+  int line = 0;               ///< line in the file (for later messages)
+
+  /// The convex parts the physics uses: `pieces`, or {shape} when there are none.
+  std::vector<Shape> convex_parts() const;
+};
+
+/// The truth's displacement of one modelled object, in world axes about the object origin:
+///   p_true = p_model + dxyz_m,  R_true = RPYtoM(drpy_rad) * R_model   (Paul RPY).
+struct PoseOffset {
+  std::string object;
+  geometry::Vector3 dxyz_m = geometry::Vector3::Zero();
+  geometry::Vector3 drpy_rad = geometry::Vector3::Zero();
+  geometry::Pose apply(const geometry::Pose& X_WO_model) const;
+};
+
+struct Truth {
+  std::vector<PoseOffset> offsets;
+  std::vector<Object> extra_objects;
+  std::vector<std::string> absent;  ///< modelled objects that do not exist at the remote site
+};
+
+/// App. B.5 symbolic forces: the magnitude [N] the workcell uses for each symbol.
+struct SymbolicForces {
+  double F_slide_N = 10.0;
+  double F_push_N = 15.0;
+  double F_contact_N = 5.0;
+  double F_stick_N = 10.0;
+  /// The value of a symbol name ("F_slide", ...). @throws std::out_of_range naming it.
+  double value(const std::string& symbol) const;
+};
+
+/// Low-level safety limits (always active, App. B.2 "low-level safety force guards").
+struct SafetyLimits {
+  double max_force_N = 60.0;        ///< |f| at the sensor beyond which the motion stops
+  double max_torque_Nm = 6.0;       ///< |tau| at the sensor
+  double free_motion_force_N = 8.0; ///< |f| during a free-space Move: an unexpected obstacle
+  double comply_force_N = 100.0;    ///< above this (or if dynamic) comply instead of holding
+  double dynamic_force_rate_N_per_s = 2000.0;  ///< |df/dt| above which a force counts as dynamic
+  double max_wrist_deflection_m = 0.01;        ///< wrist deflection limit (§10.1)
+  double max_wrist_deflection_rad = 0.1;
+};
+
+/// The compliant wrist between flange and tool (§10.1, Xu & Paul 1989): diagonal spring-damper in
+/// the flange frame at the sensor origin.
+struct WristParams {
+  geometry::Vector3 stiffness_N_per_m{5000.0, 5000.0, 5000.0};
+  geometry::Vector3 stiffness_Nm_per_rad{50.0, 50.0, 50.0};
+  geometry::Vector3 damping_Ns_per_m{40.0, 40.0, 40.0};
+  geometry::Vector3 damping_Nms_per_rad{0.2, 0.2, 0.2};
+  /// Sensor/spring frame S in the flange E; default: on the flange axis at the gripper's mounting
+  /// face (the palm's back face, 56.25 mm out, robot/geometry.h GripperParams::palm_offset_m).
+  geometry::Pose X_ES = geometry::make_pose(geometry::Matrix3::Identity(), geometry::Vector3(0, 0, 0.05625));
+};
+
+struct SensorParams {
+  double force_noise_std_N = 0.05;
+  double torque_noise_std_Nm = 0.002;
+  std::uint64_t seed = 1;
+};
+
+struct GripperParams {
+  double max_opening_m = 0.08;
+  double squeeze_force_N = 40.0;   ///< finger motor force limit
+  double grasp_force_N = 5.0;      ///< squeeze (each finger) above which a grasp is detected
+  double palm_mass_kg = 0.6;
+  double finger_mass_kg = 0.05;
+  double finger_speed_m_per_s = 0.05;
+};
+
+struct Rates {
+  double physics_hz = 1000.0;
+  double servo_hz = 1000.0;      ///< joint PD + gravity loop (§10.1: >= 500 Hz)
+  double cartesian_hz = 1000.0;  ///< hybrid controller
+};
+
+/// Default motion limits and guarded-motion tolerances (App. B.2 Time 0, B.5 Tolerances).
+struct MotionDefaults {
+  double max_speed_m_per_s = 0.1;
+  double max_accel_m_per_s2 = 0.5;
+  double max_rot_speed_rad_per_s = 0.5;
+  double max_rot_accel_rad_per_s2 = 2.0;
+  double max_guard_m = 0.02;    ///< extra travel allowed past the commanded displacement
+  double max_guard_rad = 0.1;
+};
+
+struct WorkcellParams {
+  SymbolicForces forces;
+  SafetyLimits safety;
+  WristParams wrist;
+  SensorParams sensor;
+  GripperParams gripper;
+  Rates rates;
+  MotionDefaults motion;
+};
+
+struct Scenario {
+  std::string source;    ///< the file it came from
+  std::string base_dir;  ///< its folder (relative paths resolve against it)
+  std::string robot_file;  ///< resolved robot file path ("" when the robot is inline)
+  std::optional<config::Node> robot_inline;
+  std::vector<Object> objects;  ///< the operator's model (`scene.objects`)
+  std::vector<std::pair<std::string, std::string>> wanted, unwanted;
+  Truth truth;
+  WorkcellParams workcell;
+  std::optional<config::Node> task;  ///< raw, for the interpreter / supervisor
+  std::optional<config::Node> plan;  ///< raw, for scripted runs
+
+  const Object* find(const std::string& name) const;
+  /// The objects as they really are at the remote site: model poses with truth offsets applied,
+  /// absent ones removed, extra objects appended.
+  std::vector<Object> true_objects() const;
+};
+
+/// Loads a scenario file. @throws config::Error "FILE:LINE:COL: FIELD: MESSAGE" for any missing,
+/// unknown or invalid field (unknown shape type, non-positive size, NaN, duplicate names, an
+/// offset or `absent` naming no modelled object, ...).
+Scenario load_scenario(const std::string& path);
+/// The same from parsed YAML; `base_dir` resolves relative paths.
+Scenario scenario_from_node(const config::Node& root, const std::string& base_dir);
+
+/// Individual sections (exposed for tests and for other loaders).
+Object parse_object(const config::Node& node, const std::string& base_dir);
+Shape parse_shape(const config::Node& node, const std::string& base_dir);
+geometry::Pose parse_pose(const config::Node& node);  ///< {xyz_m, rpy_rad}, both optional
+Truth parse_truth(const config::Node& node, const std::string& base_dir);
+WorkcellParams parse_workcell(const config::Node& node);
+
+}  // namespace teleprog::scenario
