@@ -1,20 +1,132 @@
-// remote_workcell: the remote site. For now (foundation issue) it joins DDS domain B, answers the
-// station's Ping command streams through link_emulator and publishes sparse state.
-// Exit status: 0 on a clean stop (SIGINT/SIGTERM or --duration), 2 on bad input.
+// remote_workcell: the remote site.
+//   remote_workcell --scenario S                 serves DDS domain B: executes the command
+//                                                streams arriving through link_emulator on the
+//                                                Bullet world of the scenario's truth
+//   remote_workcell --scenario S --program FILE  runs a text command program without a station,
+//                                                prints per-command results (--results R.json,
+//                                                --trace T.csv)
+//   remote_workcell                              link check only: answers Ping streams
+// Exit status: 0 clean stop / program done, 1 a program command failed or was rejected,
+// 2 bad input (scenario, program, flags).
+#include "common/lang/parser.h"
+#include "common/lang/printer.h"
 #include "common/log/log.h"
+#include "common/robot/robot_model.h"
 #include "common/runtime/runtime.h"
+#include "common/scenario/scenario.h"
 #include "common/time/clock.h"
 #include "common/transport/arrival_log.h"
 #include "idl/dds/dds_endpoint.h"
 #include "remote_workcell/app/link_responder.h"
+#include "remote_workcell/app/workcell_runner.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace tp = teleprog;
+
+namespace {
+
+tp::robot::RobotModel robot_of(const tp::scenario::Scenario& s) {
+  if (s.robot_inline) return tp::robot::robot_model_from_node(*s.robot_inline);
+  return tp::robot::load_robot_model(
+      s.robot_file.empty() ? tp::runtime::find_project_file("configs/robots/puma560.yaml") : s.robot_file);
+}
+
+nlohmann::json pose_json(const tp::transport::PoseValue& p) {
+  return {{"p_m", p.p_m}, {"q_wxyz", p.q_wxyz}};
+}
+
+void write_results(const std::string& path, const std::string& scenario, const std::string& program,
+                   const tp::workcell::WorkcellRunner& runner) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["program"] = program;
+  j["sim_time_s"] = runner.time_s();
+  j["commands"] = nlohmann::json::array();
+  for (const auto& r : runner.results()) {
+    j["commands"].push_back({{"stream", r.stream_id}, {"seq", r.seq}, {"index", r.index},
+                             {"command", r.text}, {"status", r.status},
+                             {"termination", r.termination}, {"reason", r.reason},
+                             {"achieved_pose", pose_json(r.achieved_pose)},
+                             {"peak_wrench", r.peak_wrench}, {"final_wrench", r.final_wrench},
+                             {"started_s", r.started_s}, {"finished_s", r.finished_s}});
+  }
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  out << j.dump(2) << "\n";
+}
+
+// Trace columns (docs/workcell.md): t_s, seq (executing command), flange position x y z [m],
+// flange orientation quaternion w x y z, wrench at the sensor in S: fx fy fz [N] tx ty tz [N m].
+void write_trace(std::ofstream& out, const std::vector<tp::workcell::TraceRow>& rows) {
+  char line[512];
+  for (const auto& r : rows) {
+    const Eigen::Quaterniond q(r.X_WE.linear());
+    const auto& p = r.X_WE.translation();
+    std::snprintf(line, sizeof(line),
+                  "%.4f,%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f\n", r.t_s,
+                  static_cast<unsigned long long>(r.seq), p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(),
+                  r.wrench_S[0], r.wrench_S[1], r.wrench_S[2], r.wrench_S[3], r.wrench_S[4], r.wrench_S[5]);
+    out << line;
+  }
+}
+
+int run_program(const tp::scenario::Scenario& scenario, const std::string& program_path,
+                const std::string& results_path, const std::string& trace_path, double max_time_s) {
+  std::ifstream in(program_path);
+  if (!in) {
+    std::fprintf(stderr, "remote_workcell: %s: cannot open file\n", program_path.c_str());
+    return 2;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto parsed = tp::lang::parse(text.str(), program_path);
+  if (!parsed.ok()) {
+    for (const auto& d : parsed.diagnostics) std::fprintf(stderr, "%s\n", tp::lang::format(d).c_str());
+    return 2;
+  }
+  tp::workcell::WorkcellRunner runner(scenario, robot_of(scenario));
+  std::ofstream trace;
+  if (!trace_path.empty()) {
+    trace.open(trace_path);
+    if (!trace) throw std::runtime_error("cannot write '" + trace_path + "'");
+    trace << "t_s,seq,x_m,y_m,z_m,qw,qx,qy,qz,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm\n";
+    runner.enable_trace(true);
+  }
+  runner.step(0.2);  // let the arm settle on its servo before the first command
+  for (const auto& stream : parsed.program.streams) {
+    std::uint32_t index = 0;
+    for (const auto& command : stream.commands) runner.feed(stream.id, index++, command);
+  }
+  while (!runner.idle() && !runner.halted() && runner.time_s() < max_time_s) {
+    runner.step(0.01);
+    if (trace.is_open()) write_trace(trace, runner.take_trace());
+  }
+  runner.step(0.05);
+  if (trace.is_open()) write_trace(trace, runner.take_trace());
+  bool all_done = true;
+  for (const auto& r : runner.results()) {
+    std::printf("seq %3llu  %-9s %-14s %s%s%s\n", static_cast<unsigned long long>(r.seq), r.status.c_str(),
+                r.termination.c_str(), r.text.c_str(), r.reason.empty() ? "" : "  -- ", r.reason.c_str());
+    all_done = all_done && r.status == "done";
+  }
+  if (!runner.idle() && !runner.halted()) {
+    std::printf("stopped at the time limit of %.1f s simulated\n", max_time_s);
+    all_done = false;
+  }
+  std::printf("%zu commands, simulated %.2f s\n", runner.results().size(), runner.time_s());
+  if (!results_path.empty()) write_results(results_path, scenario.source, program_path, runner);
+  return all_done ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"remote_workcell: the teleprogrammed remote workcell"};
@@ -26,6 +138,17 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   int rt_priority = 0;
   double peer_timeout_s = 30.0;
+  std::string scenario_path, program_path, results_path, trace_path;
+  double max_time_s = 600.0;
+  app.add_option("--scenario", scenario_path, "Scenario YAML: the world the workcell really works in");
+  app.add_option("--program", program_path, "Run this command-language program without a station")
+      ->needs("--scenario");
+  app.add_option("--results", results_path, "With --program: write per-command results as JSON")
+      ->needs("--program");
+  app.add_option("--trace", trace_path, "With --program: write flange pose and wrench at the control rate")
+      ->needs("--program");
+  app.add_option("--max-time", max_time_s, "With --program: simulated-time limit [s]")
+      ->check(CLI::PositiveNumber);
   app.add_option("--peer-timeout", peer_timeout_s, "Wait this long for the link emulator before serving")
       ->check(CLI::PositiveNumber);
   app.add_option("--domain", domain, "DDS domain of the workcell side (B)")->check(CLI::Range(0, 232));
@@ -41,9 +164,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
 
+  std::optional<tp::scenario::Scenario> scenario;
   try {
     tp::log::set_component("workcell");
     tp::log::set_level(log_level);
+    if (!scenario_path.empty()) scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(scenario_path));
+    if (!program_path.empty()) return run_program(*scenario, program_path, results_path, trace_path, max_time_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "remote_workcell: %s\n", e.what());
+    return 2;
+  }
+
+  try {
     tp::runtime::install_stop_handlers();
     if (rt_priority > 0 && !tp::runtime::try_realtime_priority(rt_priority)) {
       tp::log::warn("cannot run under SCHED_FIFO priority {}; timing may suffer under load", rt_priority);
@@ -57,6 +189,12 @@ int main(int argc, char** argv) {
     options.subscribe = tp::dds::topics_of(tp::transport::Direction::kUplink);
     options.subscribe.push_back(tp::transport::Topic::kLinkStatistics);
     tp::dds::DdsEndpoint endpoint(options);
+    std::unique_ptr<tp::workcell::WorkcellRunner> runner;
+    if (scenario) {
+      tp::workcell::RunnerOptions runner_options;
+      runner_options.state_period_s = 1.0 / state_rate_hz;
+      runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, robot_of(*scenario), runner_options);
+    }
     tp::workcell::LinkResponder responder(1.0 / state_rate_hz);
     tp::transport::ArrivalLog arrivals;
     const double start_s = clock.now_s();
@@ -65,19 +203,32 @@ int main(int argc, char** argv) {
     if (!endpoint.wait_for_peers(peer_timeout_s)) {
       tp::log::warn("no link emulator on domain {} after {} s; serving anyway", domain, peer_timeout_s);
     }
-    tp::log::info("domain {}: serving", domain);
+    tp::log::info("domain {}: serving{}", domain, scenario ? " scenario " + scenario->source : " the link check");
+    // The simulation runs in real time: it is stepped to catch up with the steady clock.
+    const double sim_origin_s = clock.now_s();
     while (!tp::runtime::stop_requested()) {
       const double now_s = clock.now_s();
       if (duration_s > 0 && now_s - start_s >= duration_s) break;
       for (const auto& message : endpoint.take()) {
         const double received_s = clock.now_s();
         arrivals.record(message, received_s);
-        for (const auto& reply : responder.on_message(message, received_s)) endpoint.publish(reply);
+        const auto replies = runner ? runner->on_message(message) : responder.on_message(message, received_s);
+        for (const auto& reply : replies) endpoint.publish(reply);
       }
-      for (const auto& message : responder.step(now_s)) endpoint.publish(message);
+      if (runner) {
+        const double behind_s = (now_s - sim_origin_s) - runner->time_s();
+        if (behind_s > runner->physics_dt_s()) {
+          for (auto& message : runner->step(std::min(behind_s, 0.05))) {
+            tp::transport::header_of(message).sent_s = clock.now_s();  // mission (host) clock
+            endpoint.publish(message);
+          }
+        }
+      } else {
+        for (const auto& message : responder.step(now_s)) endpoint.publish(message);
+      }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    tp::log::info("stopping: {} pings answered", responder.pings_answered());
+    tp::log::info("stopping");
     if (!received_csv.empty()) arrivals.write_csv(received_csv);
     return 0;
   } catch (const std::exception& e) {

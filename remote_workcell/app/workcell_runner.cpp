@@ -1,0 +1,339 @@
+#include "remote_workcell/app/workcell_runner.h"
+
+#include "common/lang/printer.h"
+#include "common/lang/wire.h"
+#include "common/robot/kinematics.h"
+#include "remote_workcell/sim/workcell_sim.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace teleprog::workcell {
+
+using transport::CommandStatus;
+using transport::Message;
+
+namespace {
+
+transport::PoseValue pose_value(const geometry::Pose& X) {
+  transport::PoseValue v;
+  const Eigen::Quaterniond q(X.linear());
+  v.p_m = {X.translation().x(), X.translation().y(), X.translation().z()};
+  v.q_wxyz = {q.w(), q.x(), q.y(), q.z()};
+  return v;
+}
+
+std::array<double, 6> to_array(const geometry::Vector6& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+
+bool is_robot_body(const std::string& name) {
+  return name == "palm" || name == "finger_left" || name == "finger_right" || name == "pedestal" ||
+         name.rfind("link", 0) == 0;
+}
+
+bool is_tool_body(const std::string& name) {
+  return name == "palm" || name == "finger_left" || name == "finger_right";
+}
+
+control::ControllerParams controller_params(const scenario::WorkcellParams& w, const sim::SimOptions& o) {
+  control::ControllerParams p;
+  p.wrist_stiffness_N_per_m = o.wrist.stiffness_N_per_m;
+  p.wrist_stiffness_Nm_per_rad = o.wrist.stiffness_Nm_per_rad;
+  p.X_ES = o.wrist.X_ES;
+  p.gripper_max_opening_m = o.gripper_geometry.max_opening_m;
+  p.cartesian_hz = w.rates.cartesian_hz;
+  p.max_speed_m_per_s = w.motion.max_speed_m_per_s;
+  p.max_accel_m_per_s2 = w.motion.max_accel_m_per_s2;
+  p.max_rot_speed_rad_per_s = w.motion.max_rot_speed_rad_per_s;
+  p.max_rot_accel_rad_per_s2 = w.motion.max_rot_accel_rad_per_s2;
+  p.max_guard_m = w.motion.max_guard_m;
+  p.max_guard_rad = w.motion.max_guard_rad;
+  p.max_force_N = w.safety.max_force_N;
+  p.max_torque_Nm = w.safety.max_torque_Nm;
+  p.free_motion_force_N = w.safety.free_motion_force_N;
+  p.comply_force_N = w.safety.comply_force_N;
+  p.dynamic_force_rate_N_per_s = w.safety.dynamic_force_rate_N_per_s;
+  return p;
+}
+
+interpreter::InterpreterConfig interpreter_config(const scenario::Scenario& s, const robot::RobotModel& m,
+                                                  const RunnerOptions& o) {
+  interpreter::InterpreterConfig c;
+  c.X_WB = m.X_WB;
+  c.forces = s.workcell.forces;
+  c.default_max_guard_m = s.workcell.motion.max_guard_m;
+  c.default_max_guard_rad = s.workcell.motion.max_guard_rad;
+  c.gripper_max_opening_m = s.workcell.gripper.max_opening_m;
+  c.source = o.source;
+  return c;
+}
+
+const char* status_name(CommandStatus::State s) { return transport::state_name(s); }
+
+}  // namespace
+
+robot::Joints flange_down_configuration(const robot::RobotModel& model, const geometry::Vector3& p_W) {
+  const geometry::Pose X_WE =
+      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
+  const auto r = robot::inverse_kinematics(model, model.X_WB.inverse() * X_WE);
+  for (const char* branch : {"rdn", "run", "lun", "ldn", "ruf", "luf", "rdf", "ldf"}) {
+    const auto* s = r.find(branch);
+    if (s != nullptr && s->within_limits) return s->q;
+  }
+  throw std::invalid_argument("no joint configuration within limits puts the flange down at " +
+                              geometry::to_string(X_WE));
+}
+
+WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::RobotModel& model,
+                               RunnerOptions options)
+    : scenario_(scenario),
+      model_(model),
+      options_(std::move(options)),
+      interpreter_(interpreter_config(scenario, model, options_)) {
+  std::vector<sim::SimObject> objects;
+  for (const auto& o : scenario_.true_objects()) objects.push_back(sim::sim_object(o));
+  const sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
+  // Default start: flange down in front of the robot, clear of a table top at the base height.
+  const robot::Joints q0 = options_.q0 ? *options_.q0
+                                       : flange_down_configuration(model_, model_.X_WB * geometry::Vector3(0.65, -0.15, 0.30));
+  sim_ = std::make_unique<sim::WorkcellSim>(model_, objects, sim_opts, q0);
+  controller_ = std::make_unique<control::HybridController>(sim_->dynamic_model(),
+                                                            controller_params(scenario_.workcell, sim_opts));
+  controller_->reset(controller_input());
+}
+
+WorkcellRunner::~WorkcellRunner() = default;
+
+double WorkcellRunner::time_s() const { return sim_->time_s(); }
+double WorkcellRunner::physics_dt_s() const { return sim_->dt_s(); }
+
+bool WorkcellRunner::idle() const {
+  return interpreter_.queued() == 0 && !interpreter_.executing() && !running_primitive_;
+}
+
+control::ControllerInput WorkcellRunner::controller_input() const {
+  control::ControllerInput in;
+  in.q = sim_->q();
+  in.qd = sim_->qd();
+  in.F_S = sim_->wrench_S();
+  const auto g = sim_->gripper();
+  in.gripper_opening_m = g.opening_m;
+  in.grasp_detected = !g.grasped.empty();
+  return in;
+}
+
+interpreter::Observation WorkcellRunner::observe() const {
+  interpreter::Observation obs;
+  obs.X_WE = sim_->X_WE();
+  // The reading at S (in S) moved to E (in E): f_E = R_ES f_S, tau_E = R_ES tau_S + p_ES x f_E.
+  const geometry::Pose& X_ES = sim_->options().wrist.X_ES;
+  const geometry::Vector6 F_S = sim_->wrench_S();
+  const geometry::Vector3 f_E = X_ES.linear() * F_S.head<3>();
+  obs.wrench_E << f_E, X_ES.linear() * F_S.tail<3>() + X_ES.translation().cross(f_E);
+  const std::string held = sim_->gripper().grasped;
+  double strongest = -1;
+  for (const auto& c : sim_->contacts()) {
+    const bool a_tool = is_tool_body(c.a) || (!held.empty() && c.a == held);
+    const bool b_tool = is_tool_body(c.b) || (!held.empty() && c.b == held);
+    if (a_tool == b_tool) continue;
+    if (is_robot_body(a_tool ? c.b : c.a)) continue;
+    if (c.normal_force_N <= strongest) continue;
+    strongest = c.normal_force_N;
+    obs.in_contact = true;
+    obs.contact_p_W = c.p_W;
+    obs.contact_n_W = a_tool ? c.n_W : geometry::Vector3(-c.n_W);  // environment -> robot
+  }
+  return obs;
+}
+
+void WorkcellRunner::record(const CommandStatus& status, const lang::Command* command) {
+  auto it = result_index_.find(status.seq);
+  if (it == result_index_.end()) {
+    CommandResult r;
+    r.stream_id = status.stream_id;
+    r.seq = status.seq;
+    r.index = status.index_in_stream;
+    if (command != nullptr) r.text = lang::print(*command);
+    results_.push_back(r);
+    it = result_index_.emplace(status.seq, results_.size() - 1).first;
+  }
+  CommandResult& r = results_[it->second];
+  r.status = status_name(status.state);
+  if (!status.termination.empty()) r.termination = status.termination;
+  if (!status.reason.empty()) r.reason = status.reason;
+  r.achieved_pose = status.achieved_pose;
+  if (status.state == CommandStatus::State::kStarted) r.started_s = status.header.sent_s;
+  if (status.state == CommandStatus::State::kDone || status.state == CommandStatus::State::kFailed) {
+    r.finished_s = status.header.sent_s;
+    if (r.started_s >= 0) {
+      r.peak_wrench = to_array(controller_->report().peak_F_T);
+      r.final_wrench = to_array(controller_->report().final_F_T);
+    } else {
+      r.final_wrench = status.wrench_E;
+    }
+  }
+}
+
+void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& messages) {
+  for (auto status : out.statuses) {
+    status.header = {options_.source, status_seq_++, time_s()};
+    status.ack_seq = receiver_.ack_seq();
+    const auto c = commands_.find(status.seq);
+    record(status, c == commands_.end() ? nullptr : &c->second);
+    messages.emplace_back(std::move(status));
+  }
+  for (auto alert : out.alerts) {
+    alert.header = {options_.source, alert_seq_++, time_s()};
+    messages.emplace_back(std::move(alert));
+  }
+}
+
+std::vector<Message> WorkcellRunner::feed(std::uint64_t stream_id, std::uint32_t index,
+                                          const lang::Command& command) {
+  std::vector<Message> messages;
+  commands_[command.seq] = command;
+  emit(interpreter_.receive(stream_id, index, command, time_s(), observe()), messages);
+  return messages;
+}
+
+std::vector<Message> WorkcellRunner::on_message(const Message& message) {
+  std::vector<Message> messages;
+  if (const auto* stream = std::get_if<transport::CommandStream>(&message)) {
+    const auto delivered = receiver_.on_message(*stream);
+    for (const auto& d : delivered) {
+      const auto decoded = lang::from_wire(d.command);
+      if (!decoded.ok()) {
+        // Malformed on the wire: rejected one by one, the robot never moves on it.
+        CommandStatus s;
+        s.header = {options_.source, status_seq_++, time_s()};
+        s.stream_id = d.stream_id;
+        s.seq = d.command.seq;
+        s.index_in_stream = d.index_in_stream;
+        s.state = CommandStatus::State::kRejected;
+        s.reason = decoded.error;
+        s.ack_seq = receiver_.ack_seq();
+        record(s, nullptr);
+        messages.emplace_back(std::move(s));
+        continue;
+      }
+      auto more = feed(d.stream_id, d.index_in_stream, *decoded.value);
+      messages.insert(messages.end(), more.begin(), more.end());
+    }
+    if (delivered.empty()) {
+      CommandStatus ack;  // a duplicate or early message: acknowledge what we have
+      ack.header = {options_.source, status_seq_++, time_s()};
+      ack.stream_id = stream->stream_id;
+      ack.seq = receiver_.ack_seq();
+      ack.state = CommandStatus::State::kAccepted;
+      ack.ack_seq = receiver_.ack_seq();
+      ack.echo_sent_s = stream->header.sent_s;
+      messages.emplace_back(std::move(ack));
+    }
+  } else if (const auto* control = std::get_if<transport::OperatorControl>(&message)) {
+    using Kind = transport::OperatorControl::Kind;
+    switch (control->kind) {
+      case Kind::kResume:
+        receiver_.resync(std::max(control->seq, receiver_.ack_seq() + 1));
+        interpreter_.resume();
+        break;
+      case Kind::kAbort: emit(interpreter_.abort(time_s(), observe()), messages); break;
+      case Kind::kResync: receiver_.resync(control->seq); break;
+      case Kind::kRequestEnvironment:
+        messages.emplace_back(environment_update("request", 0, false));
+        break;
+      case Kind::kPing: break;
+    }
+  }
+  return messages;
+}
+
+transport::EnvironmentUpdate WorkcellRunner::environment_update(const std::string& reason,
+                                                                std::uint64_t seq,
+                                                                bool touched_only) const {
+  transport::EnvironmentUpdate update;
+  update.header = {options_.source, 0, time_s()};
+  update.reason = reason;
+  update.related_seq = seq;
+  std::vector<std::string> touched;
+  if (touched_only) {
+    const std::string held = sim_->gripper().grasped;
+    for (const auto& c : sim_->contacts()) {
+      for (const auto& [mine, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
+        if ((is_tool_body(mine) || (!held.empty() && mine == held)) && !is_robot_body(other)) {
+          touched.push_back(other);
+        }
+      }
+    }
+  }
+  for (const auto& o : sim_->objects()) {
+    const bool wanted = !touched_only || std::find(touched.begin(), touched.end(), o.name) != touched.end();
+    if (wanted && update.objects.size() < transport::kMaxObjectsPerUpdate) {
+      update.objects.push_back({o.name, pose_value(o.X_WO), true});
+    }
+  }
+  return update;
+}
+
+std::vector<Message> WorkcellRunner::step(double dt_s) {
+  std::vector<Message> messages;
+  const int steps = std::max(1, static_cast<int>(std::lround(dt_s / sim_->dt_s())));
+  for (int i = 0; i < steps; ++i) {
+    const auto obs = observe();
+    if (running_primitive_ && !controller_->running()) {
+      running_primitive_ = false;
+      const auto report = controller_->report();
+      const std::uint64_t seq = interpreter_.executing_seq();
+      emit(interpreter_.finish(report, time_s(), obs), messages);
+      if (report.termination == control::Termination::kGuard && obs.in_contact) {
+        auto update = environment_update("contact", seq, true);
+        update.header.seq = env_seq_++;
+        if (!update.objects.empty()) messages.emplace_back(std::move(update));
+      }
+    }
+    auto out = interpreter_.advance(time_s(), obs, controller_->running());
+    const bool start = out.primitive.has_value();
+    emit(out, messages);
+    if (start) {
+      controller_->start(*out.primitive, controller_input());
+      running_primitive_ = true;  // a rejected start shows up as a finished kRejected report
+    }
+    const auto u = controller_->step(controller_input(), sim_->dt_s());
+    sim_->set_joint_torques(u.tau);
+    sim_->set_gripper_opening(u.gripper_opening_cmd_m);
+    sim_->step();
+    if (trace_on_) {
+      trace_.push_back({time_s(), sim_->X_WE(), sim_->wrench_S(), interpreter_.executing_seq()});
+    }
+    if (time_s() >= next_state_s_) {
+      transport::WorkcellState state;
+      state.header = {options_.source, state_seq_++, time_s()};
+      const auto q = sim_->q();
+      for (int j = 0; j < 6; ++j) state.q_rad[j] = q[j];
+      state.wrench_E = to_array(observe().wrench_E);
+      state.X_WE = pose_value(sim_->X_WE());
+      using C = transport::WorkcellState::Controller;
+      state.controller = interpreter_.halted() ? C::kError
+                         : controller_->running() ? C::kExecuting
+                                                  : C::kIdle;
+      state.last_done_seq = interpreter_.last_done_seq();
+      state.executing_seq = interpreter_.executing_seq();
+      state.queued_commands = static_cast<std::uint32_t>(interpreter_.queued());
+      const auto g = sim_->gripper();
+      state.gripper_closed = !g.grasped.empty();
+      state.gripper_width_m = g.opening_m;
+      messages.emplace_back(std::move(state));
+      next_state_s_ += options_.state_period_s;
+    }
+  }
+  return messages;
+}
+
+std::vector<TraceRow> WorkcellRunner::take_trace() {
+  std::vector<TraceRow> out;
+  out.swap(trace_);
+  return out;
+}
+
+}  // namespace teleprog::workcell

@@ -1,0 +1,114 @@
+#pragma once
+// The remote workcell as one object: the Bullet world (true objects), the joint servo and hybrid
+// controller, the interpreter and the reliable command receiver, stepped together on the
+// simulation clock. The app drives it from DDS (distributed) or from a program file (offline);
+// experiments drive it in-process. No DDS and no wall clock inside.
+
+#include "common/robot/robot_model.h"
+#include "common/scenario/scenario.h"
+#include "common/transport/messages.h"
+#include "common/transport/reliable.h"
+#include "remote_workcell/control/hybrid_controller.h"
+#include "remote_workcell/interpreter/interpreter.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace teleprog::sim {
+class WorkcellSim;
+}
+
+namespace teleprog::workcell {
+
+struct RunnerOptions {
+  double state_period_s = 0.5;   ///< WorkcellState rate (sparse downlink, §4.8)
+  std::string source = "workcell";
+  /// Initial joints; default: the flange pointing down above the first fixed object.
+  std::optional<robot::Joints> q0;
+};
+
+/// The result of one executed (or refused) command, for --results.
+struct CommandResult {
+  std::uint64_t stream_id = 0;
+  std::uint64_t seq = 0;
+  std::uint32_t index = 0;
+  std::string text;                 ///< canonical text
+  std::string status;               ///< accepted, rejected, started, done, failed, discarded
+  std::string termination;
+  std::string reason;
+  transport::PoseValue achieved_pose;
+  std::array<double, 6> peak_wrench{};   ///< largest |component| in the task frame (signed)
+  std::array<double, 6> final_wrench{};
+  double started_s = -1, finished_s = -1;
+};
+
+/// One row of the control-rate trace (--trace).
+struct TraceRow {
+  double t_s;
+  geometry::Pose X_WE;
+  geometry::Vector6 wrench_S;
+  std::uint64_t seq;
+};
+
+class WorkcellRunner {
+ public:
+  /// @throws std::invalid_argument (bad model, scenario or q0) naming the problem.
+  WorkcellRunner(const scenario::Scenario& scenario, const robot::RobotModel& model,
+                 RunnerOptions options = {});
+  ~WorkcellRunner();
+  WorkcellRunner(const WorkcellRunner&) = delete;
+  WorkcellRunner& operator=(const WorkcellRunner&) = delete;
+
+  /// Handles an uplink message (CommandStream, OperatorControl); returns what to send back.
+  std::vector<transport::Message> on_message(const transport::Message& message);
+  /// Feeds one command directly (program mode), as the reliable protocol would deliver it.
+  std::vector<transport::Message> feed(std::uint64_t stream_id, std::uint32_t index,
+                                       const lang::Command& command);
+  /// Advances the simulation by at least dt_s (whole physics steps); returns the downlink
+  /// messages produced (statuses, alerts, state, environment updates).
+  std::vector<transport::Message> step(double dt_s);
+
+  double time_s() const;
+  double physics_dt_s() const;
+  /// Nothing queued, nothing running.
+  bool idle() const;
+  bool halted() const { return interpreter_.halted(); }
+  const std::vector<CommandResult>& results() const { return results_; }
+  /// Enables recording a TraceRow every physics step.
+  void enable_trace(bool on) { trace_on_ = on; }
+  std::vector<TraceRow> take_trace();
+  const sim::WorkcellSim& simulation() const { return *sim_; }
+  interpreter::Observation observe() const;
+
+ private:
+  void record(const transport::CommandStatus& status, const lang::Command* command);
+  void emit(const interpreter::Output& out, std::vector<transport::Message>& messages);
+  transport::EnvironmentUpdate environment_update(const std::string& reason, std::uint64_t seq,
+                                                  bool touched_only) const;
+  control::ControllerInput controller_input() const;
+
+  scenario::Scenario scenario_;
+  robot::RobotModel model_;
+  RunnerOptions options_;
+  std::unique_ptr<sim::WorkcellSim> sim_;
+  std::unique_ptr<control::HybridController> controller_;
+  interpreter::Interpreter interpreter_;
+  transport::CommandReceiver receiver_;
+  std::map<std::uint64_t, std::size_t> result_index_;  // seq -> results_
+  std::map<std::uint64_t, lang::Command> commands_;     // seq -> command (for results)
+  std::vector<CommandResult> results_;
+  std::vector<TraceRow> trace_;
+  bool trace_on_ = false;
+  bool running_primitive_ = false;
+  double next_state_s_ = 0.0;
+  std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;
+};
+
+/// The flange-down joint configuration above a point (IK within limits, elbow up preferred).
+/// @throws std::invalid_argument when no branch reaches it within the limits.
+robot::Joints flange_down_configuration(const robot::RobotModel& model, const geometry::Vector3& p_W);
+
+}  // namespace teleprog::workcell
