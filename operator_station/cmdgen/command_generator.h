@@ -1,0 +1,238 @@
+#pragma once
+// Automatic generation of symbolic slave commands (seed §8) from the recorded history of the
+// station's world steps: the contact state changes of §5-§6 and, within each contact state, the
+// wrist trajectory compressed by the tunnel filter of §7.
+//
+// Feed one Sample per world step to CommandGenerator::step(); it returns the command streams
+// completed by that sample (usually none). A stream closes when
+//  - a contact is added or removed (§8: "a new stream ... after each addition or deletion"),
+//  - the motion mode changes, or a gripper event or high-level procedure request occurs,
+//  - the stream has lasted max_stream_s (§8: "a maximum time ... on the order of the
+//    transmission delay"),
+//  - flush() is called at the end of the history.
+// Streams without commands (e.g. a freeze period) are not returned.
+//
+// What a stream contains (docs/command_generation.md has the full rules and examples):
+//  - free space: AssignFrame (WST) and Time + Move per kept trajectory segment (Move (p, o) is the
+//    increment of the wrist in its own frame at the start of the motion, seed Eq. 2);
+//  - approaching a contact: the last Move is done in the new contact's task frame (created before
+//    it) with GuardForce (<0, 0, F_contact>, 0); its maximum overtravel is the stated Tolerance
+//    (App. B.5, lang::tolerances_from_uncertainty), emitted once before the first guard;
+//  - in contact: Contact (f1, f2) when the declared contact differs, the §8.2 task frame
+//    (LabelVector / CreateFrame / AssignFrame) when it changes, AssignMode and Force (§8.3) when
+//    they change, then one Slide or Pivot per kept segment;
+//  - sliding into a new contact: GuardForce with F_contact along the new normal (§8.4.1);
+//    sliding off a supporting feature: GuardAcceleration on its force-controlled axis (§8.4.1);
+//  - pivoting into a new contact: GuardForce (0, <l*F_stick ...>) with the torque of App. C and
+//    Pivot (target features; l; o) (§8.4.2);
+//  - pushing (§6.4.1): the pushing frame (Eq. 26), Force (<F_push, 0, 0>, 0) on the position-
+//    controlled sliding direction (B.2 preload) and Move along it;
+//  - Grasp / Release, and Insert for a high-level procedure request (§8).
+//
+// Motion increments follow the workcell (remote_workcell/interpreter, control/hybrid_controller):
+// with T' = T's axes at the point the motion turns about, X_T'E' = [RPYtoM(o), p] * X_T'E, i.e.
+// a rotation by the RPY parameters o about that point followed by the translation p, both in T's
+// axes. Move turns about T6's own origin (so p is the wrist's translation; in WST, the wrist at
+// the motion's start, this is the seed's Δd of Eq. 2); Pivot turns about T's origin, the contact
+// point; Slide only translates.
+//
+// A plain step object: no clocks, threads or printing. Numbers are rounded to configurable
+// decimals (the stream is symbolic; the remote cannot use more than the model's accuracy); the
+// generator tracks the nominal pose the commands produce so rounding does not accumulate.
+
+#include "common/lang/ast.h"
+#include "common/lang/validator.h"
+#include "operator_station/cmdgen/task_frame.h"
+#include "operator_station/trajectory/trajectory_filter.h"
+#include "operator_station/world/contact.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace teleprog::cmdgen {
+
+/// The elementary motion classes of seed §6.1 as the operator selected them (the station maps
+/// filter::Mode onto this: push_align -> kPivot).
+enum class MotionMode : std::uint8_t {
+  kFree,                   ///< §6.2 general motion (t, r)
+  kFreeFrozenOrientation,  ///< §6.2 (t, 0)
+  kFreeFrozenPosition,     ///< §6.2 (0, r)
+  kFreeze,                 ///< §6.3.5 no motion
+  kSlide,                  ///< §6.3.6-6.3.7
+  kPivot,                  ///< §6.3.8-6.3.9
+  kPush,                   ///< §6.4
+};
+const char* to_string(MotionMode mode);
+
+/// A gripper event of the operator at this sample (after the sample's motion).
+struct GripperEvent {
+  enum class Kind : std::uint8_t { kGrasp, kRelease };
+  Kind kind = Kind::kGrasp;
+  std::string feature1;  ///< Grasp: world-model feature label touched by finger 1 ("peg.side1")
+  std::string feature2;  ///< Grasp: feature touched by finger 2
+};
+
+/// A request for the high-level Insert procedure (§8) gathered at this sample.
+struct InsertRequest {
+  std::string peg;   ///< feature label of the held peg, e.g. "peg.tip"
+  std::string hole;  ///< feature label of the hole
+  Vector3 axis_W = -Vector3::UnitZ();  ///< insertion direction in W (normalised by the remote)
+  double depth_m = 0.0;                ///< > 0
+  double clearance_m = 0.0;            ///< > 0
+};
+
+/// Pushing state at a sample in kPush mode (filter::PushState): the pushing contact.
+struct PushContact {
+  Vector3 p_W = Vector3::Zero();    ///< pushing contact point (feature centroid), W [m]
+  Vector3 n_p_W = Vector3::UnitX(); ///< pushing contact normal, from the pushed object to MO
+};
+
+/// One world step of the station (the recorded history is a sequence of these).
+struct Sample {
+  double t_s = 0.0;                   ///< mission time [s], strictly increasing
+  Pose X_WE = Pose::Identity();       ///< achieved wrist pose after the step
+  MotionMode mode = MotionMode::kFree;
+  /// Wanted contacts after the step (world::StepResult::contacts). While pushing: the contacts
+  /// of the pushed object (it is rigidly attached to E).
+  std::vector<world::Contact> contacts;
+  std::optional<PushContact> push;      ///< required in kPush mode
+  std::optional<GripperEvent> gripper;  ///< at most one per sample
+  std::optional<InsertRequest> insert;
+};
+
+/// Why a stream was closed.
+enum class StreamEnd : std::uint8_t {
+  kContactAdded,    ///< the stream ends with a guarded motion into the new contact
+  kContactRemoved,  ///< left by a departure (next stream) or a slide off a feature (guarded)
+  kModeChanged,
+  kMaxTime,
+  kGripper,
+  kProcedure,
+  kFlush,
+};
+const char* to_string(StreamEnd end);
+
+/// One completed command stream (submit `commands` to the supervisor).
+struct GeneratedStream {
+  std::vector<lang::Command> commands;  ///< seq 0: the supervisor numbers them
+  StreamEnd end = StreamEnd::kFlush;
+  double t_begin_s = 0.0;  ///< time of the stream's first sample
+  double t_end_s = 0.0;    ///< time of its last sample
+  std::size_t samples = 0; ///< samples it covers (including the shared first one)
+};
+
+struct GeneratorConfig {
+  /// §8 maximum stream time [s]; of the order of the one-way delay (1.1-1.6 s on the acoustic
+  /// and orbital links of configs/links).
+  double max_stream_s = 2.0;
+  /// §7 tunnel radii (free_dof is set per motion from the contact state).
+  double tunnel_eps_t_m = 0.002;
+  double tunnel_eps_r_rad = 0.02;
+  trajectory::Subdivision subdivision = trajectory::Subdivision::kBinary;
+  /// Modelling uncertainty (App. B.5) and the factor giving the maximum guarded displacement.
+  double eps_p_m = 0.002;
+  double eps_o_rad = 0.02;
+  double guard_factor = 2.0;
+  /// §8.4.1 slide off a feature: acceleration guard on the force-controlled axis [m/s^2].
+  double slide_off_accel_m_per_s2 = 2.0;
+  /// A step that removes a contact and translates the wrist along its normal by at least this
+  /// is a deliberate departure (§6.3.6 "decisive pull"): no guard, it opens the next stream.
+  double departure_m = 1e-4;
+  /// Emit Time before contact motions too (default: only for free-space Moves and pushes keep
+  /// the workcell's default compliant-motion speeds, as the seed's §8.3/8.4.2 examples do).
+  bool time_in_contact = false;
+  /// Decimals of the numbers sent: lengths [m], angles [rad], times [s], frame axis components.
+  int length_decimals = 5;
+  int angle_decimals = 5;
+  int time_decimals = 3;
+  int axis_decimals = 6;
+  /// Secondary contacts whose normal has at least this component along x or y of the task frame
+  /// get that axis force controlled while sliding.
+  double secondary_min = 0.5;
+};
+
+/// @throws std::invalid_argument naming the field for a non-positive or non-finite value, or
+/// decimals outside 0..9.
+void validate(const GeneratorConfig& config);
+
+class CommandGenerator {
+ public:
+  /// @throws std::invalid_argument (validate).
+  explicit CommandGenerator(GeneratorConfig config = {});
+
+  /// Adds one sample; returns the streams it completes, in order (0, 1 or 2).
+  /// @throws std::invalid_argument if t_s does not increase, the pose is not finite, a kPush
+  /// sample has no push contact, or an insert request has depth or clearance <= 0.
+  std::vector<GeneratedStream> step(const Sample& sample);
+  /// Closes the stream in progress (end of the history). Returns it unless it is empty.
+  std::optional<GeneratedStream> flush();
+
+  /// Forgets what the remote is believed to know (labels, frames, mode, preload, tolerances,
+  /// declared contact, nominal pose): the next stream states everything again. For use after a
+  /// remote error when the operator replans. The samples of the open stream are dropped.
+  void reset();
+
+  const GeneratorConfig& config() const { return config_; }
+  /// The pose the commands generated so far take the wrist to (nominally).
+  const Pose& nominal_X_WE() const { return m_.nominal_X_WE; }
+
+ private:
+  enum class Transition : std::uint8_t { kNone, kInto, kSlideOff };
+  struct Frame {
+    std::string name;
+    TaskFrame frame;     ///< as the remote builds it (rounded numbers, orthonormalised)
+    Matrix3 axes_sent;   ///< the rounded axes as sent (columns x, y, z)
+  };
+  /// What the streams so far have told the remote (mirrors lang::ValidatorState where needed).
+  struct Mirror {
+    std::vector<std::pair<Vector3, std::string>> vector_labels;
+    std::vector<Frame> frames;
+    std::string current_frame = "KB";
+    bool mode_known = false;
+    std::array<bool, 6> selection{};
+    std::array<lang::Scalar, 6> preload{};
+    bool tolerance_stated = false;
+    lang::ContactState contact = lang::ContactState::kNone;
+    std::string contact_type;
+    Pose nominal_X_WE = Pose::Identity();
+  };
+
+  void open(std::vector<Sample> samples);
+  std::optional<GeneratedStream> close(StreamEnd end, Transition transition,
+                                       const Sample* event_sample);
+  void generate_motion(std::vector<lang::Command>& out, Transition transition);
+  /// Makes `frame` the remote's task frame (reusing labels and frames already sent); with
+  /// !origin_matters the current frame is kept when its axes agree. Returns the frame as sent.
+  TaskFrame ensure_frame(std::vector<lang::Command>& out, const TaskFrame& frame,
+                         bool origin_matters = true);
+  void ensure_wrist_frame(std::vector<lang::Command>& out);
+  void ensure_mode(std::vector<lang::Command>& out, const std::array<bool, 6>& force,
+                   const std::array<lang::Scalar, 6>& preload);
+  void ensure_contact(std::vector<lang::Command>& out, const std::string& f1,
+                      const std::string& f2);
+  void ensure_tolerance(std::vector<lang::Command>& out);
+  std::string intern_vector(std::vector<lang::Command>& out, const Vector3& v);
+  void check_sample(const Sample& s) const;
+
+  GeneratorConfig config_;
+  double inv_len_ = 1e5, inv_ang_ = 1e5, inv_time_ = 1e3, inv_axis_ = 1e6;
+  std::vector<Sample> buffer_;  // samples of the open stream; [0] may be shared
+  std::size_t state_index_ = 0; // the sample whose contacts and mode define the open stream
+  std::vector<ContactKey> open_keys_;
+  MotionMode open_mode_ = MotionMode::kFree;
+  bool has_nominal_ = false;
+  std::optional<ContactKey> last_primary_;  // primary of the last contact stream
+  Mirror m_;
+  int next_vector_label_ = 1;
+  int next_frame_label_ = 1;
+};
+
+/// The generated streams as one program, numbered as the supervisor numbers them: ids from
+/// `first_id`, sequence numbers contiguous from `first_seq` (for lang::validate and printing).
+lang::Program to_program(const std::vector<GeneratedStream>& streams, std::uint64_t first_id = 1,
+                         std::uint64_t first_seq = 1);
+
+}  // namespace teleprog::cmdgen
