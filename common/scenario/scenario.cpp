@@ -1,5 +1,8 @@
 #include "common/scenario/scenario.h"
 
+#include "common/robot/kinematics.h"
+#include "common/robot/limits.h"
+
 #include "common/geometry/rpy.h"
 
 #include <fstream>
@@ -397,6 +400,74 @@ std::vector<Object> Scenario::true_objects() const {
   return result;
 }
 
+namespace {
+robot::RobotModel load_robot_file(const config::Node& at, const std::string& base_dir) {
+  const std::string file = join(base_dir, at.as<std::string>());
+  std::ifstream probe(file);
+  if (!probe) at.fail("cannot read robot file '" + file + "'");
+  return robot::load_robot_model(file);
+}
+}  // namespace
+
+RobotSection parse_robot_section(const config::Node& robot, const std::string& base_dir,
+                                 double max_gripper_opening_m) {
+  RobotSection s;
+  config::Node placement = robot;
+  bool has_placement = false;
+  if (!robot.is_map()) {
+    s.model = load_robot_file(robot, base_dir);  // form 1
+  } else if (robot.has("file")) {                // form 2
+    robot.check_keys({"file", "base_pose", "initial_configuration", "gripper_opening_m"});
+    s.model = load_robot_file(robot["file"], base_dir);
+    has_placement = true;
+    if (robot.has("base_pose")) s.model.X_WB = parse_pose(robot["base_pose"]);
+  } else {  // form 3
+    s.model = robot::robot_model_from_node(robot);
+  }
+  const std::string structure = robot::check_ik_structure(s.model);
+  if (!structure.empty()) robot.fail("the virtual slave needs a PUMA-structured arm: " + structure);
+
+  s.initial_configuration = s.model.has_configuration("qz") ? "qz" : "";
+  s.q0 = s.model.has_configuration("qz") ? s.model.configuration("qz") : robot::Joints::Zero();
+  if (has_placement && placement.has("initial_configuration")) {
+    const config::Node c = placement["initial_configuration"];
+    if (c.is_sequence()) {
+      const std::vector<double> v = c.as<std::vector<double>>();
+      if (v.size() != robot::kJointCount) {
+        c.fail("expected 6 joint angles [rad] or a configuration name, found " +
+               std::to_string(v.size()) + " values");
+      }
+      for (int i = 0; i < robot::kJointCount; ++i) s.q0(i) = v[static_cast<std::size_t>(i)];
+      s.initial_configuration.clear();
+    } else {
+      const std::string name = c.as<std::string>();
+      if (!s.model.has_configuration(name)) {
+        std::string known;
+        for (const auto& n : s.model.named_configurations) known += (known.empty() ? "" : ", ") + n.name;
+        c.fail("unknown configuration '" + name + "' (the robot names: " + known + ")");
+      }
+      s.q0 = s.model.configuration(name);
+      s.initial_configuration = name;
+    }
+    s.initial_given = true;
+    if (const auto v = robot::check_joint_limits(s.model, s.q0, 1e-12)) {
+      c.fail("initial configuration outside the joint limits: " + v->message);
+    }
+  } else if (const auto v = robot::check_joint_limits(s.model, s.q0, 1e-12)) {
+    robot.fail("the default configuration is outside the joint limits: " + v->message);
+  }
+  if (has_placement && placement.has("gripper_opening_m")) {
+    const config::Node g = placement["gripper_opening_m"];
+    const double w = g.as<double>();
+    if (!(w >= 0 && w <= max_gripper_opening_m)) {
+      g.fail("gripper opening " + std::to_string(w) + " m outside [0, " +
+             std::to_string(max_gripper_opening_m) + "] m");
+    }
+    s.gripper_opening_m = w;
+  }
+  return s;
+}
+
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir) {
   root.check_keys({"name", "description", "robot", "scene", "truth", "workcell", "task", "plan",
                    "success"});
@@ -404,12 +475,10 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
   s.source = root.file();
   s.base_dir = base_dir;
   const config::Node robot = root["robot"];
-  if (robot.is_map()) {
+  if (robot.is_map() && !robot.has("file")) {
     s.robot_inline = robot;
   } else {
-    s.robot_file = join(base_dir, robot.as<std::string>());
-    std::ifstream probe(s.robot_file);
-    if (!probe) robot.fail("cannot read robot file '" + s.robot_file + "'");
+    s.robot_file = join(base_dir, (robot.is_map() ? robot["file"] : robot).as<std::string>());
   }
   const config::Node scene = root["scene"];
   scene.check_keys({"objects", "wanted", "unwanted"});
@@ -446,6 +515,7 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
     }
   }
   if (root.has("workcell")) s.workcell = parse_workcell(root["workcell"]);
+  s.robot = parse_robot_section(robot, base_dir, s.workcell.gripper.max_opening_m);
   if (root.has("task")) s.task = root["task"];
   if (root.has("plan")) s.plan = root["plan"];
   return s;

@@ -23,6 +23,7 @@
 //     task: ...   plan: ...                      # raw
 
 #include "common/config/config.h"
+#include "common/robot/robot_model.h"
 #include "common/geometry/pose.h"
 
 #include <array>
@@ -161,11 +162,31 @@ struct WorkcellParams {
   MotionDefaults motion;
 };
 
+/// The scenario's `robot:` section (docs/scene_schema.md), shared by both sites so the virtual
+/// slave and the real arm start alike: a robot file path; or {file, base_pose,
+/// initial_configuration, gripper_opening_m}; or an inline robot model.
+struct RobotSection {
+  robot::RobotModel model;  ///< model.X_WB is the base pose in W
+  robot::Joints q0 = robot::Joints::Zero();
+  std::string initial_configuration;  ///< the name used, or "" when given as angles
+  bool initial_given = false;         ///< initial_configuration was stated in the file
+  std::optional<double> gripper_opening_m;
+};
+
+/// Parses `robot:` (any of the three forms). Relative paths resolve against base_dir. Defaults:
+/// base from the robot file, configuration "qz" when the model names it (else all zeros).
+/// @throws config::Error "FILE:LINE:COL: robot.FIELD: reason" (unknown keys, unreadable file,
+/// unknown configuration name, wrong count, non-finite value, configuration outside the joint
+/// limits naming the joint, opening not in [0, max_gripper_opening_m]).
+RobotSection parse_robot_section(const config::Node& robot, const std::string& base_dir,
+                                 double max_gripper_opening_m);
+
 struct Scenario {
   std::string source;    ///< the file it came from
   std::string base_dir;  ///< its folder (relative paths resolve against it)
   std::string robot_file;  ///< resolved robot file path ("" when the robot is inline)
   std::optional<config::Node> robot_inline;
+  RobotSection robot;     ///< the parsed `robot:` section
   std::vector<Object> objects;  ///< the operator's model (`scene.objects`)
   std::vector<std::pair<std::string, std::string>> wanted, unwanted;
   Truth truth;

@@ -63,6 +63,10 @@ class World {
   World(Scene scene, const WorldParams& params, const Pose& X_WE = Pose::Identity());
 
   const WorldParams& params() const { return params_; }
+  /// Switches the §5.5 realignment of the held object on or off for the following steps (the
+  /// virtual slave redoes a step without it when turning E alone would push the arm into an
+  /// envelope).
+  void set_realign(bool on) { params_.realign = on; }
   const Scene& scene() const { return scene_; }
 
   // ---- moving frames and bodies ----

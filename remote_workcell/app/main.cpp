@@ -33,10 +33,12 @@ namespace tp = teleprog;
 
 namespace {
 
-tp::robot::RobotModel robot_of(const tp::scenario::Scenario& s) {
-  if (s.robot_inline) return tp::robot::robot_model_from_node(*s.robot_inline);
-  return tp::robot::load_robot_model(
-      s.robot_file.empty() ? tp::runtime::find_project_file("configs/robots/puma560.yaml") : s.robot_file);
+tp::workcell::RunnerOptions runner_options_of(const tp::scenario::Scenario& s) {
+  tp::workcell::RunnerOptions o;
+  // Start where the scenario says (the virtual slave starts there too); without a stated
+  // configuration the runner's flange-down default is used.
+  if (s.robot.initial_given) o.q0 = s.robot.q0;
+  return o;
 }
 
 nlohmann::json pose_json(const tp::transport::PoseValue& p) {
@@ -92,7 +94,7 @@ int run_program(const tp::scenario::Scenario& scenario, const std::string& progr
     for (const auto& d : parsed.diagnostics) std::fprintf(stderr, "%s\n", tp::lang::format(d).c_str());
     return 2;
   }
-  tp::workcell::WorkcellRunner runner(scenario, robot_of(scenario));
+  tp::workcell::WorkcellRunner runner(scenario, scenario.robot.model, runner_options_of(scenario));
   std::ofstream trace;
   if (!trace_path.empty()) {
     trace.open(trace_path);
@@ -191,9 +193,9 @@ int main(int argc, char** argv) {
     tp::dds::DdsEndpoint endpoint(options);
     std::unique_ptr<tp::workcell::WorkcellRunner> runner;
     if (scenario) {
-      tp::workcell::RunnerOptions runner_options;
+      tp::workcell::RunnerOptions runner_options = runner_options_of(*scenario);
       runner_options.state_period_s = 1.0 / state_rate_hz;
-      runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, robot_of(*scenario), runner_options);
+      runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
     }
     tp::workcell::LinkResponder responder(1.0 / state_rate_hz);
     tp::transport::ArrivalLog arrivals;

@@ -5,6 +5,7 @@
 //      pressed back onto one of them (every other step stops at contact and classifies it), plus 6 stand-in link boxes on moving frames, three of them 0.5 mm from an object.
 // Run: build-world/bin/tp_world_bench   (one core; counters in microseconds)
 #include "operator_station/world/world.h"
+#include "bench_scenes.h"
 #include "test_shapes.h"
 
 #include <benchmark/benchmark.h>
@@ -45,24 +46,8 @@ Bench make_a() {
 }
 
 Bench make_b() {
-  std::mt19937 rng(2026);
-  Scene s;
-  for (int i = 0; i < 30; ++i) {
-    const Polyhedron P = test::random_convex(rng, 500, 0.04);
-    const double x = 0.25 * (i % 6), y = 0.25 * (i / 6);
-    // Rest every object on z = 0 (its lowest vertex).
-    double zmin = 1e9;
-    for (const auto& v : P.vertices()) zmin = std::min(zmin, v.z());
-    s.objects.push_back(test::object("obj" + std::to_string(i), P, make({x, y, -zmin})));
-  }
-  // The block rests (face/face is not possible on a round hull: vertex/face) on obj0's top.
-  const Object& o0 = s.objects[0];
-  double top = -1e9;
-  for (const auto& v : o0.shape.vertices()) top = std::max(top, (o0.X_WO * v).z());
-  Pose X = make({o0.X_WO.translation().x(), o0.X_WO.translation().y(), top + 0.03 + 1e-3});
-  const Polyhedron cube = Polyhedron::box({0.06, 0.06, 0.06});
-  X.translation().z() -= exact_convex_distance(cube, X, o0.shape, o0.X_WO).distance_m - 1e-4;
-  s.objects.push_back(test::object("block", cube, X, false));
+  Pose X;
+  const Scene s = test::random_object_field(&X);
   Bench b;
   b.world = std::make_unique<World>(s, WorldParams{}, X);
   b.world->grasp("block");

@@ -1,10 +1,13 @@
 // `teleprog world check SCENARIO`: loads and validates the scenario's scene, prints every object
-// with its feature counts (V/E/F) and the initial contacts of each movable object.
+// with its feature counts (V/E/F) and the initial contacts of each movable object. When the
+// scenario has a `robot:` section (docs/scene_schema.md) it also places the robot (PUMA 560 +
+// gripper, operator_station/slave) and lists the initial contacts and clearances of its links.
 #include "tools/teleprog/command_registry.h"
 
 #include "common/geometry/pose.h"
 #include "operator_station/world/scene.h"
 #include "operator_station/world/world.h"
+#include "operator_station/slave/slave_scenario.h"
 
 #include <CLI/CLI.hpp>
 
@@ -47,6 +50,42 @@ int check(const std::string& path) {
     }
     total += r.contacts.size();
     if (r.penetration) return 1;
+  }
+  const slave::SlaveScenario sc = slave::load_slave_scenario(path);
+  if (sc.robot) {
+    auto vs = slave::make_virtual_slave(sc);
+    const slave::SlaveResult& r = vs->last();
+    std::printf("robot %s: base X_WB %s\n", vs->model().name.c_str(),
+                geometry::to_string(vs->X_WB()).c_str());
+    std::printf("  q0 (%s) [rad]:", sc.robot->initial_configuration.empty()
+                                       ? "given"
+                                       : sc.robot->initial_configuration.c_str());
+    for (int i = 0; i < 6; ++i) std::printf(" %.4f", vs->q()(i));
+    std::printf("  branch %s\n  E (grasp frame) %s, gripper opening %.4f m\n", r.branch.c_str(),
+                geometry::to_string(vs->X_WE()).c_str(), vs->opening_m());
+    std::size_t robot_contacts = 0;
+    for (const auto& c : r.contacts) {
+      std::printf("  %s with %s: %s, d = %.3g m\n", vs->world().body_name(c.f1.object).c_str(),
+                  vs->world().body_name(c.f2.object).c_str(), world::describe(c.f1, c.f2).c_str(),
+                  c.distance_m);
+      ++robot_contacts;
+    }
+    const double eps_u = vs->world().params().unwanted_epsilon_m;
+    bool bad = r.penetration;
+    std::printf("  link clearances (nearest scene object):\n");
+    for (const auto& c : vs->clearances()) {
+      const bool unwanted_contact = c.overlapping || c.distance_m <= eps_u;
+      std::printf("    %-20s %-16s %s\n", c.robot_body.c_str(), c.object.empty() ? "-" : c.object.c_str(),
+                  c.object.empty() ? "" : (c.overlapping ? "PENETRATING" : (std::to_string(c.distance_m) + " m" + (unwanted_contact ? "  (in contact)" : "")).c_str()));
+      if (unwanted_contact) {
+        bool wanted = false;
+        for (const auto& p : vs->wanted()) wanted = wanted || (p.first == c.robot_body && p.second == c.object);
+        if (!wanted || c.overlapping) bad = true;
+      }
+    }
+    std::printf("initial robot contacts: %zu wanted%s\n", robot_contacts,
+                bad ? ", UNWANTED contact or penetration!" : "");
+    if (bad) return 1;
   }
   std::printf("ok: %zu initial contact(s)\n", total);
   return 0;
