@@ -1,21 +1,118 @@
-// operator_station: the operator's site. For now (foundation issue) it checks the link: it joins
-// DDS domain A, sends Ping command streams to the workcell through link_emulator, and reports
-// the measured round trips. Exit status: 0 all pings answered, 1 some unanswered, 2 bad input.
+// operator_station: the operator's site, on DDS domain A.
+//   operator_station --program P.tp [--policy teleprogramming|move-and-wait] [--link L.yaml]
+//                    [--commands-out C.tp] [--report R.json]
+//       sends a written teleprogram stream by stream (paced as an operator working ahead in the
+//       virtual world would close them), supervises what is in flight and reports the outcome;
+//   operator_station   checks the link: Ping command streams, measured round trips.
+// Exit status: 0 success (all pings answered / every command done), 1 failure, 2 bad input.
 #include "common/log/log.h"
 #include "common/runtime/runtime.h"
 #include "common/time/clock.h"
 #include "common/transport/arrival_log.h"
 #include "idl/dds/dds_endpoint.h"
+#include "common/lang/parser.h"
+#include "link_emulator/link/profile.h"
 #include "operator_station/app/link_check.h"
+#include "operator_station/app/program_session.h"
+#include "operator_station/app/report.h"
+#include "operator_station/cmdgen/command_writer.h"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace tp = teleprog;
+
+namespace {
+
+double retransmit_timeout(const std::optional<tp::link::LinkProfile>& link) {
+  // Two one-way delays plus margin for jitter, serialisation and the workcell's reply.
+  if (!link) return 10.0;
+  return 2.0 * (link->uplink.delay_s + link->downlink.delay_s) + 2.0;
+}
+
+int run_program(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, const tp::lang::Program& program,
+                const std::string& policy_name, const std::optional<tp::link::LinkProfile>& link,
+                const std::string& commands_out, const std::string& report_path,
+                const std::string& program_path, const std::string& scenario, std::uint64_t seed,
+                double operator_speed, double duration_s) {
+  const double wall_start_s = tp::time::SteadyClock::steady_now_s();
+  tp::station::ProgramSessionConfig config;
+  config.supervisor.policy = tp::supervisor::policy_from_name(policy_name);
+  config.supervisor.retransmit_timeout_s = retransmit_timeout(link);
+  config.supervisor.wire_size = &tp::dds::serialized_size;
+  config.operator_speed_m_per_s = operator_speed;
+  tp::station::ProgramSession session(program, config);
+  std::ofstream commands;
+  if (!commands_out.empty()) {
+    commands.open(commands_out);
+    if (!commands) throw std::runtime_error("cannot write '" + commands_out + "'");
+    session.on_stream([&](std::uint64_t id, std::uint64_t first, const std::vector<tp::lang::Command>& c) {
+      tp::cmdgen::write_commands(commands, id, first, c);
+    });
+  }
+  std::uint64_t downlink_bytes = 0;
+  const double start_s = clock.now_s();
+  while (!tp::runtime::stop_requested() && !session.done()) {
+    const double now_s = clock.now_s();
+    if (duration_s > 0 && now_s - start_s >= duration_s) break;
+    for (const auto& message : session.step(now_s)) endpoint.publish(message);
+    for (const auto& message : endpoint.take()) {
+      if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
+        downlink_bytes += tp::dds::serialized_size(message);
+      }
+      session.on_message(message, clock.now_s());
+      if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
+        std::printf("ALERT %s: %s\n", alert->code.c_str(), alert->message.c_str());
+      }
+    }
+    if (auto error = session.take_error()) {
+      std::printf("remote error at seq %llu (%s): %s; %zu command(s) will not run\n",
+                  static_cast<unsigned long long>(error->seq), error->op.c_str(), error->reason.c_str(),
+                  error->dropped.size());
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  for (const auto& c : session.supervisor().commands()) {
+    std::printf("seq %3llu stream %2llu  %-9s %-14s %s\n", static_cast<unsigned long long>(c.seq),
+                static_cast<unsigned long long>(c.stream_id), tp::supervisor::state_name(c.state),
+                c.termination.c_str(), c.reason.c_str());
+  }
+  tp::station::RunReport report;
+  report.scenario = scenario;
+  report.program = program_path;
+  report.link_profile = link ? link->name : "";
+  report.policy = policy_name;
+  report.mode = "distributed";
+  report.seed = seed;
+  report.one_way_delay_s = link ? link->uplink.delay_s : 0.0;
+  report.summary = session.summary();
+  report.downlink_bytes = downlink_bytes;
+  report.wall_time_s = tp::time::SteadyClock::steady_now_s() - wall_start_s;
+  const auto& s = report.summary;
+  std::printf("%s: task time %.2f s (operator %.2f s), %llu commands in %llu streams, %llu executed, "
+              "%llu errors, %llu recoveries, uplink %llu B, downlink %llu B\n",
+              s.success ? "success" : ("failed (" + s.failure_reason + ")").c_str(), s.task_time_s,
+              s.operator_time_s, static_cast<unsigned long long>(s.stats.commands_sent),
+              static_cast<unsigned long long>(s.stats.streams_sent),
+              static_cast<unsigned long long>(s.stats.commands_executed),
+              static_cast<unsigned long long>(s.stats.errors_detected),
+              static_cast<unsigned long long>(s.stats.recoveries),
+              static_cast<unsigned long long>(s.stats.uplink_bytes),
+              static_cast<unsigned long long>(downlink_bytes));
+  if (!report_path.empty()) {
+    tp::station::write_report(report_path, report);
+    std::printf("report: %s\n", report_path.c_str());
+  }
+  return s.success ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"operator_station: the teleprogramming operator station"};
@@ -44,7 +141,42 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority,
                  "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
       ->check(CLI::Range(0, 99));
+  std::string program_path, policy_name = "teleprogramming", link_path, commands_out, report_path;
+  std::string scenario_path;
+  std::uint64_t seed = 1;
+  double operator_speed = 0.05;
+  app.add_option("--program", program_path, "Send this command-language program (a teleprogram)");
+  app.add_option("--policy", policy_name, "teleprogramming (stream continuously) or move-and-wait")
+      ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
+  app.add_option("--link", link_path, "Link profile in use (for the retransmit timeout and the report)");
+  app.add_option("--commands-out", commands_out, "Write the text of every uplinked stream here");
+  app.add_option("--report", report_path, "Write the run report (docs/report_schema.md) here");
+  app.add_option("--scenario", scenario_path, "Scenario name recorded in the report");
+  app.add_option("--seed", seed, "Run seed recorded in the report");
+  app.add_option("--operator-speed", operator_speed, "Operator pace in the virtual world [m/s]")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+
+  std::optional<tp::lang::Program> program;
+  std::optional<tp::link::LinkProfile> link_profile;
+  try {
+    if (!link_path.empty()) link_profile = tp::link::load_profile(tp::runtime::find_project_file(link_path));
+    if (!program_path.empty()) {
+      std::ifstream in(program_path);
+      if (!in) throw std::runtime_error(program_path + ": cannot open file");
+      std::stringstream text;
+      text << in.rdbuf();
+      const auto parsed = tp::lang::parse(text.str(), program_path);
+      if (!parsed.ok()) {
+        for (const auto& d : parsed.diagnostics) std::fprintf(stderr, "%s\n", tp::lang::format(d).c_str());
+        return 2;
+      }
+      program = parsed.program;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "operator_station: %s\n", e.what());
+    return 2;
+  }
 
   try {
     tp::log::set_component("station");
@@ -87,6 +219,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     tp::log::info("link up after {:.3f} s", clock.now_s() - start_s);
+    if (program) {
+      return run_program(endpoint, clock, *program, policy_name, link_profile, commands_out,
+                         report_path, program_path, scenario_path, seed, operator_speed, duration_s);
+    }
     while (!tp::runtime::stop_requested() && !link_check.done()) {
       const double now_s = clock.now_s();
       if (duration_s > 0 && now_s - start_s >= duration_s) break;

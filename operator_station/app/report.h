@@ -1,0 +1,34 @@
+#pragma once
+// The run report (docs/report_schema.md): one JSON object per run, the same fields in the
+// distributed and in-process modes. Fields a run mode cannot measure are written as null.
+
+#include "operator_station/app/program_session.h"
+
+#include <optional>
+#include <string>
+
+namespace teleprog::station {
+
+struct RunReport {
+  std::string scenario;
+  std::string program;
+  std::string link_profile;
+  std::string policy;
+  std::string mode;  ///< "distributed" or "in-process"
+  std::uint64_t seed = 1;
+  double one_way_delay_s = 0;
+  ProgramSummary summary;
+  std::uint64_t downlink_bytes = 0;
+  std::optional<std::uint64_t> unwanted_collisions;  ///< virtual-world runs only
+  std::optional<double> max_penetration_m;
+  std::optional<double> final_pose_error_m;
+  std::optional<double> final_pose_error_rad;
+  double wall_time_s = 0;
+};
+
+/// The report as JSON text (2-space indentation).
+std::string to_json(const RunReport& report);
+/// Writes it. @throws std::runtime_error naming the path when it cannot be written.
+void write_report(const std::string& path, const RunReport& report);
+
+}  // namespace teleprog::station
