@@ -1,2 +1,3 @@
+add_subdirectory(run)
 add_subdirectory(teleprog)
 add_subdirectory(link_bench)

@@ -39,6 +39,7 @@ std::string to_json(const RunReport& r) {
   j["mean_commands_between_errors"] = s.stats.mean_commands_between_errors;
   j["mean_command_duration_s"] = s.stats.mean_command_duration_s;
   j["retransmissions"] = s.stats.retransmissions;
+  j["statuses_inferred"] = s.stats.statuses_inferred;
   j["uplink_bytes"] = s.stats.uplink_bytes;
   j["downlink_bytes"] = r.downlink_bytes;
   j["unwanted_collisions"] = optional_json(r.unwanted_collisions);

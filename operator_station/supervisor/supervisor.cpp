@@ -180,7 +180,32 @@ void Supervisor::on_failure(const CommandStatus& status, double now_s) {
   pending_error_ = std::move(error);
 }
 
+void Supervisor::on_state(const transport::WorkcellState& state, double now_s) {
+  // The workcell executes in order and halts at a failure, so every command up to its
+  // last_done_seq that is still open here finished: its status was lost on the downlink.
+  for (auto& c : commands_) {
+    if (c.seq > state.last_done_seq) break;
+    if (c.state == CommandState::kSent || c.state == CommandState::kAccepted ||
+        c.state == CommandState::kStarted) {
+      c.state = CommandState::kDone;
+      c.finished_s = now_s;
+      c.termination = "inferred from workcell state (status lost)";
+      ++stats_.commands_executed;
+      ++stats_.statuses_inferred;
+      if (c.seq > last_done_seq_) {
+        last_done_seq_ = c.seq;
+        last_done_s_ = now_s;
+      }
+    }
+  }
+  sender_.on_ack(std::min(state.last_done_seq, sender_.next_seq() - 1));
+}
+
 void Supervisor::on_message(const transport::Message& message, double now_s) {
+  if (const auto* state = std::get_if<transport::WorkcellState>(&message)) {
+    on_state(*state, now_s);
+    return;
+  }
   const auto* status = std::get_if<CommandStatus>(&message);
   if (status == nullptr) return;
   sender_.on_ack(status->ack_seq);

@@ -79,6 +79,7 @@ struct SupervisorStats {
   std::uint64_t errors_detected = 0;   ///< failed or rejected
   std::uint64_t recoveries = 0;        ///< resumes after an error followed by a done command
   std::uint64_t retransmissions = 0;
+  std::uint64_t statuses_inferred = 0; ///< done commands learned from WorkcellState (status lost)
   std::uint64_t uplink_bytes = 0;      ///< every stream and control message sent, resends too
   double mean_command_duration_s = 0;  ///< over done commands with a start time
   double mean_commands_between_errors = 0;  ///< executed / max(1, errors) (the seed's n)
@@ -96,7 +97,8 @@ class Supervisor {
 
   /// Messages to publish at now_s: new streams as the policy allows, and retransmissions.
   std::vector<transport::Message> step(double now_s);
-  /// Handles a downlink message (statuses; other topics are ignored here).
+  /// Handles a downlink message: statuses, and workcell states (whose last_done_seq completes
+  /// commands whose status was lost on a lossy downlink); other topics are ignored here.
   void on_message(const transport::Message& message, double now_s);
 
   /// True while a remote error waits for the operator's resume or abort.
@@ -125,6 +127,7 @@ class Supervisor {
   transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s);
   void count_uplink(const transport::Message& message);
   void on_failure(const transport::CommandStatus& status, double now_s);
+  void on_state(const transport::WorkcellState& state, double now_s);
   void drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped);
 
   SupervisorConfig config_;

@@ -162,3 +162,26 @@ TEST(Supervisor, PolicyNamesRoundTripAndUnknownNamesAreRejected) {
 
 }  // namespace
 }  // namespace teleprog::supervisor
+
+namespace teleprog::supervisor {
+namespace {
+
+TEST(Supervisor, AWorkcellStateCompletesCommandsWhoseStatusWasLost) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  transport::WorkcellState state;
+  state.last_done_seq = 2;
+  sup.on_message(state, 4.0);
+  EXPECT_EQ(sup.find(2)->state, CommandState::kDone);
+  EXPECT_EQ(sup.find(3)->state, CommandState::kSent);
+  EXPECT_EQ(sup.stats().statuses_inferred, 2u);
+  EXPECT_FALSE(sup.idle());
+  state.last_done_seq = 3;
+  sup.on_message(state, 5.0);
+  EXPECT_TRUE(sup.idle());
+  EXPECT_EQ(sup.last_done_seq(), 3u);
+}
+
+}  // namespace
+}  // namespace teleprog::supervisor

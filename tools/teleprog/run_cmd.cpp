@@ -1,0 +1,62 @@
+// teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
+//              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
+#include "tools/run/run.h"
+#include "tools/teleprog/command_registry.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+
+namespace {
+
+struct RunArgs {
+  teleprog::run::RunOptions options;
+  std::string report;
+};
+
+void print_summary(const teleprog::station::RunReport& r) {
+  const auto& s = r.summary;
+  std::printf("%s %s over %s (%s, %s): %s\n", r.scenario.c_str(), r.policy.c_str(), r.link_profile.c_str(),
+              r.mode.c_str(), ("seed " + std::to_string(r.seed)).c_str(),
+              s.success ? "success" : ("FAILED: " + s.failure_reason).c_str());
+  std::printf("  task time %.2f s, operator time %.2f s, one-way delay %.2f s\n", s.task_time_s,
+              s.operator_time_s, r.one_way_delay_s);
+  std::printf("  %llu commands in %llu streams, %llu executed, %llu errors, %llu recoveries\n",
+              static_cast<unsigned long long>(s.stats.commands_sent),
+              static_cast<unsigned long long>(s.stats.streams_sent),
+              static_cast<unsigned long long>(s.stats.commands_executed),
+              static_cast<unsigned long long>(s.stats.errors_detected),
+              static_cast<unsigned long long>(s.stats.recoveries));
+  std::printf("  uplink %llu B, downlink %llu B, wall time %.2f s\n",
+              static_cast<unsigned long long>(s.stats.uplink_bytes),
+              static_cast<unsigned long long>(r.downlink_bytes), r.wall_time_s);
+}
+
+teleprog::cli::Registrar reg("run", [](CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* run = app.add_subcommand("run", "Run a scenario's teleprogram end to end and write its report");
+  run->add_option("--scenario", args->options.scenario, "Scenario YAML")->required();
+  run->add_option("--link", args->options.link, "Link profile YAML")->required();
+  run->add_option("--program", args->options.program, "Teleprogram (default: the scenario's .tp)");
+  run->add_option("--policy", args->options.policy, "teleprogramming or move-and-wait")
+      ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
+  run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
+      ->check(CLI::IsMember({"in-process", "distributed"}));
+  run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)");
+  run->add_option("--report", args->report, "Report JSON (docs/report_schema.md)")->required();
+  run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
+  run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
+      ->check(CLI::Range(0, 231));
+  run->callback([args] {
+    const auto report = teleprog::run::run_scenario(args->options);
+    teleprog::station::write_report(args->report, report);
+    print_summary(report);
+    std::printf("  report: %s\n", args->report.c_str());
+    teleprog::cli::set_exit_code(report.summary.success ? 0 : 1);
+  });
+});
+
+}  // namespace
