@@ -12,3 +12,8 @@ add_test(NAME executables_reject_bad_input_with_file_line_and_field
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(executables_reject_bad_input_with_file_line_and_field PROPERTIES
   LABELS integration TIMEOUT 120)
+add_test(NAME distributed_and_in_process_runs_agree_on_task_time
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_modes_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(distributed_and_in_process_runs_agree_on_task_time PROPERTIES
+  LABELS integration RUN_SERIAL TRUE TIMEOUT 400)
