@@ -286,7 +286,7 @@ std::optional<control::Primitive> Interpreter::primitive_for(const lang::Command
       p.gripper_opening_m = config_.gripper_max_opening_m;
       break;
     case Op::kInsert:
-      *error = "Insert: the autonomous insertion procedure is not available in this workcell";
+      *error = "Insert is a procedure of several primitives (insert_begin), not one primitive";
       return std::nullopt;
     default:
       *error = "not a motion construct";
@@ -327,6 +327,7 @@ Output Interpreter::fail(const Queued& q, const std::string& code, const std::st
   }
   queue_.clear();
   running_.reset();
+  insert_.reset();
   halted_ = true;
   return out;
 }
@@ -334,6 +335,11 @@ Output Interpreter::fail(const Queued& q, const std::string& code, const std::st
 Output Interpreter::advance(double now_s, const Observation& obs, bool controller_busy) {
   Output out;
   track_contact(obs);
+  if (!halted_ && !controller_busy && running_ && insert_ && insert_->pending) {
+    out.primitive = std::move(insert_->pending);  // the Insert procedure's next primitive
+    insert_->pending.reset();
+    return out;
+  }
   if (halted_ || controller_busy || running_) return out;
   while (!queue_.empty()) {
     Queued q = std::move(queue_.front());
@@ -352,6 +358,21 @@ Output Interpreter::advance(double now_s, const Observation& obs, bool controlle
       out.statuses.push_back(done);
       last_done_seq_ = q.seq;
       continue;
+    }
+    if (q.command.op == lang::Op::kInsert) {
+      running_ = q;
+      const std::string error = insert_begin(q.command, obs);
+      if (!error.empty()) {
+        auto failed = fail(q, "execution_error", lang::print(q.command) + ": " + error, now_s, obs,
+                           obs.wrench_E);
+        out.statuses.insert(out.statuses.end(), failed.statuses.begin(), failed.statuses.end());
+        out.alerts = std::move(failed.alerts);
+        return out;
+      }
+      out.statuses.push_back(status(q, State::kStarted, now_s, obs));
+      out.primitive = std::move(insert_->pending);
+      insert_->pending.reset();
+      return out;
     }
     std::string error;
     auto primitive = primitive_for(q.command, obs, &error);
@@ -372,6 +393,7 @@ Output Interpreter::advance(double now_s, const Observation& obs, bool controlle
 Output Interpreter::finish(const control::Report& report, double now_s, const Observation& obs) {
   Output out;
   if (!running_) return out;
+  if (insert_) return insert_step(report, now_s, obs);
   Queued q = std::move(*running_);
   running_.reset();
   if (control::succeeded(report.termination)) {
@@ -414,6 +436,256 @@ Output Interpreter::abort(double now_s, const Observation& obs) {
   queue_.clear();
   halted_ = true;
   return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Insert (<peg>, <hole>; axis; depth, clearance; force): the autonomous tight-tolerance
+// insertion (seed §8 high-level procedure). Phases, each one or more controller primitives in the
+// insertion frame I (z_I = axis in W, origin at the flange where the Insert starts):
+//   approach  Move along z_I by `depth`, force guard F_contact on z.  No contact: inserted.
+//             Contact with the tip within max_guard of the start: on the surface -> press.
+//             Contact deeper: inside the hole (caught or bottomed) -> insertion.
+//   press     Slide with no displacement for press_time_s, z force-controlled at `force`, so the
+//             search starts at the pushing force (the position guard then measures only a drop).
+//   search    Slides along the legs of a square spiral (pitch ~ clearance) out to the search
+//             radius, z force-controlled at `force` with a position guard of the drop on z.
+//             The guard fires: the peg dropped into the hole -> insertion. All legs done: failed.
+//   insertion Move along z_I to the surface + depth, x_I and y_I force-controlled at zero force
+//             (compliance to the hole's centre), force guard `force` on z: reaching the depth or
+//             bottoming within depth_tolerance_m of it is success, stopping earlier is a jam.
+// Depth is measured from the surface around the hole (found by the approach's contact), or from
+// the start pose when the approach met nothing.
+
+namespace {
+const char* phase_name(int phase) {
+  switch (phase) {
+    case 0: return "approach";
+    case 1: return "press";
+    case 2: return "search";
+    case 3: return "insertion";
+  }
+  return "?";
+}
+
+std::string mm(double m) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(2);
+  o << m * 1e3 << " mm";
+  return o.str();
+}
+
+std::string newtons(double f) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(1);
+  o << f << " N";
+  return o.str();
+}
+
+// Corners of a square spiral around 0 with pitch `step`, clipped at the Chebyshev radius `r`:
+// legs of step, step, 2 step, 2 step, ... along +x, +y, -x, -y.
+std::vector<Vector3> spiral_corners(double step, double r, std::size_t max_legs) {
+  std::vector<Vector3> corners;
+  const Vector3 dirs[4] = {Vector3::UnitX(), Vector3::UnitY(), -Vector3::UnitX(), -Vector3::UnitY()};
+  Vector3 p = Vector3::Zero();
+  for (std::size_t leg = 0; leg < max_legs; ++leg) {
+    const double length = step * static_cast<double>(leg / 2 + 1);
+    const Vector3& d = dirs[leg % 4];
+    Vector3 q = p + length * d;
+    const int axis = (leg % 2 == 0) ? 0 : 1;
+    if (std::abs(q[axis]) > r + 1e-12) {
+      q[axis] = std::copysign(r, q[axis]);  // the last leg ends on the boundary
+      if ((q - p).norm() > 1e-9) corners.push_back(q);
+      break;
+    }
+    corners.push_back(q);
+    p = q;
+  }
+  return corners;
+}
+}  // namespace
+
+std::string Interpreter::insert_phase() const {
+  return insert_ ? phase_name(static_cast<int>(insert_->phase)) : "";
+}
+
+control::Primitive Interpreter::insert_primitive(control::PrimitiveKind kind) const {
+  control::Primitive p;
+  p.kind = kind;
+  p.X_WT = insert_->X_WI;
+  p.max_guard_m = 0.0;  // a leg ends exactly at its displacement: kGuardNotMet there
+  p.max_guard_rad = 0.0;
+  return p;
+}
+
+double Interpreter::insert_travel(const control::Report& report) const {
+  // Commanded travel along z_I since the start, less the wrist's axial compression: where the
+  // peg tip is (the arm's servo is far stiffer than the wrist; the measured flange lags the
+  // command while moving, so the command is the better reference).
+  return insert_->commanded_m -
+         std::max(0.0, report.final_F_T[2]) / config_.insert.wrist_stiffness_N_per_m;
+}
+
+std::string Interpreter::insert_begin(const lang::Command& c, const Observation& obs) {
+  const auto X_WT = frame_in_world(task_frame_, obs);
+  if (!X_WT) return "task frame '" + task_frame_ + "' is not defined";
+  const lang::Arg& axis_arg = c.args.at(2);
+  const auto axis = vector_value(axis_arg);
+  if (!axis) return "vector label '" + axis_arg.text + "' is not defined";
+  geometry::Matrix3 R_W = X_WT->linear();
+  if (axis_arg.form == lang::Arg::Form::kLabel && !axis_arg.frame.empty()) {
+    const auto X_WR = frame_in_world(axis_arg.frame, obs);
+    if (!X_WR) return "frame '" + axis_arg.frame + "' is not defined";
+    R_W = X_WR->linear();
+  }
+  const Vector3 a_W = R_W * *axis;
+  if (!(a_W.norm() > 1e-9) || !a_W.allFinite()) return "the insertion axis is a zero vector";
+  InsertRun run;
+  const Vector3 z = a_W.normalized();
+  // x_I: the task frame's x made orthogonal to z (its y when x is along the axis).
+  Vector3 x = X_WT->linear().col(0) - X_WT->linear().col(0).dot(z) * z;
+  if (x.norm() < 1e-6) x = X_WT->linear().col(1) - X_WT->linear().col(1).dot(z) * z;
+  x.normalize();
+  geometry::Matrix3 R_WI;
+  R_WI << x, z.cross(x), z;
+  run.X_WI = geometry::make_pose(R_WI, obs.X_WE.translation());
+  run.depth_m = c.args.at(3).scalars.at(0).coef;
+  run.clearance_m = c.args.at(4).scalars.at(0).coef;
+  run.force_N = std::abs(resolve(c.args.at(5).scalars.at(0)));
+  run.contact_N = config_.forces.F_contact_N;
+  const InsertParams& ip = config_.insert;
+  if (!(run.depth_m > 0) || !(run.clearance_m > 0) || !(run.force_N > 0)) {
+    return "depth, clearance and force must be positive";
+  }
+  run.radius_m = std::min(ip.max_search_radius_m, 2.0 * max_guard_m_);
+  run.step_m = ip.search_step_factor * run.clearance_m;
+  run.drop_m = std::min(std::max(run.clearance_m, ip.min_drop_m), 0.5 * run.depth_m);
+  run.corners_I = spiral_corners(run.step_m, run.radius_m, ip.max_search_legs);
+  insert_ = std::move(run);
+  // Phase 1: guarded approach along the axis (all axes position-controlled).
+  control::Primitive p = insert_primitive(control::PrimitiveKind::kMove);
+  p.displacement_T << 0, 0, insert_->depth_m, 0, 0, 0;
+  p.guards.force[2] = insert_->contact_N;
+  p.duration_s = insert_->depth_m / ip.approach_speed_m_per_s;
+  insert_->pending = p;
+  guards_ = control::Guards{};
+  time_s_ = 0.0;
+  return "";
+}
+
+Output Interpreter::insert_step(const control::Report& report, double now_s, const Observation& obs) {
+  using control::Termination;
+  InsertRun& run = *insert_;
+  const InsertParams& ip = config_.insert;
+  const std::string phase = phase_name(static_cast<int>(run.phase));
+  const Queued q = *running_;
+  auto failed = [&](const std::string& code, const std::string& why) {
+    return fail(q, code, "Insert " + phase + " failed: " + why, now_s, obs, report.final_F_T);
+  };
+  auto done = [&](double depth_reached, const std::string& how) {
+    Output out;
+    auto s = status(q, State::kDone, now_s, obs);
+    s.termination = "inserted";
+    std::ostringstream reason;
+    reason << "inserted to " << mm(depth_reached) << " (depth " << mm(run.depth_m) << ") " << how;
+    if (run.legs_done > 0) {
+      reason << "; hole found by the search after " << run.legs_done << " leg(s), "
+             << mm(run.found_I.head<2>().norm()) << " from the start";
+    }
+    s.reason = reason.str();
+    s.achieved_pose = pose_value(report.X_WE);
+    s.wrench_E = to_array(report.final_F_T);
+    out.statuses.push_back(s);
+    last_done_seq_ = q.seq;
+    running_.reset();
+    insert_.reset();
+    return out;
+  };
+  // The insertion phase: lateral axes complying at zero force, the axis position-controlled to
+  // the surface + depth with a force guard (bottoming or jamming).
+  auto start_insertion = [&]() -> Output {
+    // Unloaded at the end, the tip is where the command is.
+    const double remaining = run.surface_m + run.depth_m - run.commanded_m;
+    run.phase = InsertRun::Phase::kInsert;
+    if (remaining <= 1e-4) return done(insert_travel(report) - run.surface_m, "(already at the depth)");
+    control::Primitive p = insert_primitive(control::PrimitiveKind::kMove);
+    p.selection = control::Selection::from_string("FFPPPP");
+    p.displacement_T << 0, 0, remaining, 0, 0, 0;
+    p.guards.force[2] = run.force_N;
+    p.duration_s = remaining / ip.approach_speed_m_per_s;
+    run.pending = p;
+    return Output{};
+  };
+  auto next_leg = [&]() -> Output {
+    if (run.next_corner >= run.corners_I.size()) {
+      return fail(q, "insert_search",
+                  "Insert search failed: hole not found within the search radius " + mm(run.radius_m) + " (" +
+                        std::to_string(run.legs_done) + " spiral legs of pitch " + mm(run.step_m) +
+                        ", pushing " + newtons(run.force_N) + ")",
+                  now_s, obs, report.final_F_T);
+    }
+    const Vector3 target = run.corners_I[run.next_corner++];
+    const Vector3 d = target - run.at_I;
+    run.at_I = target;
+    run.phase = InsertRun::Phase::kSearch;
+    control::Primitive p = insert_primitive(control::PrimitiveKind::kSlide);
+    p.selection = control::Selection::from_string("PPFPPP");
+    p.preload_T[2] = run.force_N;
+    p.displacement_T << d.x(), d.y(), 0, 0, 0, 0;
+    p.guards.position[2] = run.drop_m;
+    p.duration_s = d.norm() / ip.search_speed_m_per_s;
+    run.pending = p;
+    return Output{};
+  };
+
+  if (halted_) return failed("aborted", "aborted by the operator");
+  // Every primitive of the procedure starts from the previous one's commanded pose in frame I,
+  // and achieved_T is its commanded task displacement: the sum is the commanded travel.
+  run.commanded_m += report.achieved_T[2];
+  const Termination t = report.termination;
+  const bool reached = t == Termination::kGuardNotMet || t == Termination::kCompleted;
+  if (!reached && t != Termination::kGuard) {
+    return failed(control::to_string(t), report.message.empty() ? control::to_string(t) : report.message);
+  }
+  switch (run.phase) {
+    case InsertRun::Phase::kApproach: {
+      if (reached) return done(insert_travel(report), "without contact on the approach (aligned)");
+      const double tip = insert_travel(report);
+      if (tip <= max_guard_m_) {
+        // On the surface around the hole: settle at the pushing force, then search.
+        run.surface_m = tip;
+        run.phase = InsertRun::Phase::kPress;
+        control::Primitive p = insert_primitive(control::PrimitiveKind::kSlide);
+        p.selection = control::Selection::from_string("PPFPPP");
+        p.preload_T[2] = run.force_N;
+        p.duration_s = ip.press_time_s;
+        run.pending = p;
+        return Output{};
+      }
+      // Past where the surface can be: the peg is in the hole and stopped (caught or bottomed).
+      run.surface_m = 0.0;
+      return start_insertion();
+    }
+    case InsertRun::Phase::kPress: return next_leg();
+    case InsertRun::Phase::kSearch:
+      ++run.legs_done;
+      if (t == Termination::kGuard) {  // dropped into the hole: where the flange was then
+        run.found_I = run.X_WI.inverse() * report.X_WE.translation();
+        return start_insertion();
+      }
+      return next_leg();
+    case InsertRun::Phase::kInsert: {
+      const double reached_depth = insert_travel(report) - run.surface_m;
+      if (reached) return done(reached_depth, "at the commanded depth");
+      if (reached_depth >= run.depth_m - ip.depth_tolerance_m) {
+        return done(reached_depth, "bottomed (" + report.message + ")");
+      }
+      return failed("insert_jammed", "jammed at " + mm(reached_depth) + " of the depth " +
+                                         mm(run.depth_m) + " (" + report.message + ")");
+    }
+  }
+  return failed("execution_error", "unknown phase");
 }
 
 }  // namespace teleprog::interpreter

@@ -3,7 +3,10 @@
 // order, validates each with common/lang (rejecting it, robot unmoved, with a status naming the
 // problem), queues the accepted ones and executes them in order. Non-motion constructs act at once
 // (labels, frames, mode, preloads, guards, time, tolerances); motions become hybrid-controller
-// primitives (control/hybrid_controller.h) in the current task frame. On a failure everything
+// primitives (control/hybrid_controller.h) in the current task frame. Insert (seed §8
+// high-level procedure) is a state machine of several primitives (approach, press, spiral
+// search, compliant insertion; docs/workcell.md "Autonomous insertion"): one `started`, one
+// primitive per advance() after each finish(), then one done ("inserted") or failed status. On a failure everything
 // queued after it (the rest of that stream and any later stream) is discarded and nothing more is
 // executed until the operator's resume.
 //
@@ -45,6 +48,24 @@ struct Observation {
   Vector3 contact_n_W = Vector3::UnitZ();  ///< constraint normal, environment towards the robot
 };
 
+/// Parameters of the autonomous Insert procedure (seed §8 high-level procedure); see
+/// docs/workcell.md "Autonomous insertion". Lengths in m, speeds in m/s, forces in N.
+struct InsertParams {
+  /// Upper bound of the lateral search radius; the radius used is
+  /// min(max_search_radius_m, 2 * the maximum guarded displacement in effect (Tolerance)).
+  double max_search_radius_m = 0.01;
+  double approach_speed_m_per_s = 0.01;   ///< guarded approach and insertion along the axis
+  double search_speed_m_per_s = 0.015;    ///< lateral speed of the spiral legs
+  double search_step_factor = 0.8;        ///< spiral pitch = factor * clearance
+  double min_drop_m = 0.001;              ///< drop that signals the hole: max(clearance, this)
+  double press_time_s = 0.3;              ///< settle to the pushing force before the search
+  double depth_tolerance_m = 0.002;       ///< bottoming this close to the depth counts as inserted
+  /// Axial wrist compliance used to estimate where the peg tip is from the flange and the
+  /// measured force (tip = flange - f_axis / k).
+  double wrist_stiffness_N_per_m = 5000.0;
+  std::size_t max_search_legs = 2000;     ///< bound on the spiral's primitives
+};
+
 struct InterpreterConfig {
   Pose X_WB = Pose::Identity();           ///< robot base (frame KB)
   scenario::SymbolicForces forces;        ///< App. B.5 values of the symbols
@@ -52,6 +73,7 @@ struct InterpreterConfig {
   double default_max_guard_rad = 0.1;
   double gripper_max_opening_m = 0.08;
   std::string source = "workcell";
+  InsertParams insert;
 };
 
 /// One step of the interpreter's output: statuses to send and, possibly, a primitive to start.
@@ -86,6 +108,10 @@ class Interpreter {
 
   bool halted() const { return halted_; }
   bool executing() const { return running_.has_value(); }
+  /// True while an Insert procedure runs (it hands out several primitives, one per advance()
+  /// after the previous one finished); the phase name for messages ("" when none).
+  bool inserting() const { return insert_.has_value(); }
+  std::string insert_phase() const;
   std::size_t queued() const { return queue_.size(); }
   std::uint64_t last_done_seq() const { return last_done_seq_; }
   std::uint64_t executing_seq() const { return running_ ? running_->seq : 0; }
@@ -119,6 +145,31 @@ class Interpreter {
   Output fail(const Queued& q, const std::string& code, const std::string& reason, double now_s,
               const Observation& obs, const geometry::Vector6& wrench);
   void track_contact(const Observation& obs);
+
+  // The Insert procedure: a state machine fed with the reports of its own primitives.
+  struct InsertRun {
+    enum class Phase { kApproach, kPress, kSearch, kInsert };
+    Phase phase = Phase::kApproach;
+    Pose X_WI = Pose::Identity();   ///< insertion frame: z along the axis, origin = start flange
+    double depth_m = 0, clearance_m = 0, force_N = 0, contact_N = 0;
+    double surface_m = 0;           ///< axial travel of the surface around the hole (tip)
+    double commanded_m = 0;         ///< commanded axial travel of the flange since the start
+    double radius_m = 0, step_m = 0, drop_m = 0;
+    std::vector<Vector3> corners_I;  ///< spiral corners (lateral offsets in I, z = 0)
+    std::size_t next_corner = 0;
+    Vector3 at_I = Vector3::Zero();  ///< current lateral offset commanded
+    Vector3 found_I = Vector3::Zero();  ///< flange (in I) when the peg dropped into the hole
+    std::size_t legs_done = 0;
+    std::optional<control::Primitive> pending;  ///< the next primitive to hand out
+  };
+  /// Starts the procedure for the Insert `c` (running_ already set); "" or an execution error.
+  std::string insert_begin(const lang::Command& c, const Observation& obs);
+  /// Feeds a report of the procedure's primitive: sets insert_->pending, or finishes the
+  /// command (done or failed).
+  Output insert_step(const control::Report& report, double now_s, const Observation& obs);
+  control::Primitive insert_primitive(control::PrimitiveKind kind) const;
+  double insert_travel(const control::Report& report) const;
+  std::optional<InsertRun> insert_;
 
   InterpreterConfig config_;
   lang::Validator validator_;
