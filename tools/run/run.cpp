@@ -7,6 +7,7 @@
 #include "idl/dds/dds_endpoint.h"
 #include "link_emulator/link/in_memory_link.h"
 #include "link_emulator/link/profile.h"
+#include "operator_station/app/live_session.h"
 #include "operator_station/app/program_session.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "remote_workcell/app/workcell_runner.h"
@@ -54,20 +55,17 @@ double retransmit_timeout(const link::LinkProfile& p) {
   return 2.0 * (p.uplink.delay_s + p.downlink.delay_s) + 2.0;
 }
 
-station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
-                              const lang::Program& program, const link::LinkProfile& profile) {
+/// The in-process loop over either station session (ProgramSession or LiveSession).
+template <class Session>
+station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario& scenario,
+                                  const link::LinkProfile& profile, time::SimulatedClock& clock,
+                                  Session& session) {
   const double wall_start_s = time::SteadyClock::steady_now_s();
-  time::SimulatedClock clock(0.0);
   link::InMemoryLink channel(profile, o.seed, clock, &dds::serialized_size);
   workcell::RunnerOptions runner_options;
   if (scenario.robot.initial_given) runner_options.q0 = scenario.robot.q0;
   runner_options.state_period_s = state_period_s(profile);
   workcell::WorkcellRunner workcell(scenario, scenario.robot.model, runner_options);
-  station::ProgramSessionConfig config;
-  config.supervisor.policy = supervisor::policy_from_name(o.policy);
-  config.supervisor.retransmit_timeout_s = retransmit_timeout(profile);
-  config.supervisor.wire_size = &dds::serialized_size;
-  station::ProgramSession session(program, config);
   std::ofstream commands;
   if (!o.commands_out.empty()) {
     commands.open(o.commands_out);
@@ -102,6 +100,33 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
   report.downlink_bytes = downlink_bytes;
   report.wall_time_s = time::SteadyClock::steady_now_s() - wall_start_s;
   return report;
+}
+
+supervisor::SupervisorConfig supervisor_config(const RunOptions& o, const link::LinkProfile& profile) {
+  supervisor::SupervisorConfig c;
+  c.policy = supervisor::policy_from_name(o.policy);
+  c.retransmit_timeout_s = retransmit_timeout(profile);
+  c.wire_size = &dds::serialized_size;
+  return c;
+}
+
+station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
+                              const lang::Program& program, const link::LinkProfile& profile) {
+  time::SimulatedClock clock(0.0);
+  station::ProgramSessionConfig config;
+  config.supervisor = supervisor_config(o, profile);
+  station::ProgramSession session(program, config);
+  return run_in_process(o, scenario, profile, clock, session);
+}
+
+station::RunReport in_process_live(const RunOptions& o, const scenario::Scenario& scenario,
+                                   const link::LinkProfile& profile) {
+  time::SimulatedClock clock(0.0);
+  station::LiveSessionConfig config;
+  config.supervisor = supervisor_config(o, profile);
+  config.environment_timeout_s = retransmit_timeout(profile);
+  station::LiveSession session(scenario, config);
+  return run_in_process(o, scenario, profile, clock, session);
 }
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -173,6 +198,10 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
 
 }  // namespace
 
+bool live_session(const RunOptions& options, const scenario::Scenario& scenario) {
+  return options.program.empty() && scenario.plan.has_value();
+}
+
 std::string default_program(const std::string& scenario) {
   const auto dot = scenario.rfind('.');
   return (dot == std::string::npos ? scenario : scenario.substr(0, dot)) + ".tp";
@@ -185,15 +214,25 @@ station::RunReport run_scenario(const RunOptions& o) {
   supervisor::policy_from_name(o.policy);  // validates the name
   const std::string scenario_path = runtime::find_project_file(o.scenario);
   const std::string link_path = runtime::find_project_file(o.link);
-  const std::string program_path =
-      runtime::find_project_file(o.program.empty() ? default_program(o.scenario) : o.program);
   const auto scenario = scenario::load_scenario(scenario_path);
   const auto profile = link::load_profile(link_path);
-  const auto program = load_program(program_path);
   RunOptions resolved = o;
   resolved.scenario = scenario_path;
-  station::RunReport report = o.mode == "in-process" ? in_process(resolved, scenario, program, profile)
-                                                     : distributed(resolved, program_path, link_path);
+  station::RunReport report;
+  std::string program_path;
+  if (live_session(o, scenario)) {
+    if (o.mode != "in-process") {
+      throw std::invalid_argument(scenario_path + ": a live session (a scenario with plan: and no "
+                                  "--program) runs in-process only");
+    }
+    program_path = "(live: plan of " + scenario_path + ")";
+    report = in_process_live(resolved, scenario, profile);
+  } else {
+    program_path = runtime::find_project_file(o.program.empty() ? default_program(o.scenario) : o.program);
+    const auto program = load_program(program_path);
+    report = o.mode == "in-process" ? in_process(resolved, scenario, program, profile)
+                                    : distributed(resolved, program_path, link_path);
+  }
   report.scenario = o.scenario;
   report.program = program_path;
   report.link_profile = profile.name;

@@ -12,11 +12,16 @@
 
 #include <string>
 
+namespace teleprog::scenario {
+struct Scenario;
+}
+
 namespace teleprog::run {
 
 struct RunOptions {
   std::string scenario;     ///< scenario YAML
-  std::string program;      ///< its teleprogram (default: the scenario's path with .tp)
+  std::string program;      ///< its teleprogram (default: the scenario's path with .tp; none and
+                            ///< a `plan:` in the scenario: a live session)
   std::string link;         ///< link profile YAML
   std::string policy = "teleprogramming";
   std::string mode = "in-process";
@@ -33,6 +38,11 @@ station::RunReport run_scenario(const RunOptions& options);
 /// The workcell's state period for a link: sparse enough to leave a slow downlink to the
 /// statuses (at most a fifth of its bandwidth), never faster than 2 Hz.
 double state_period_s(const link::LinkProfile& profile);
+
+/// True when the run is a live session (operator_station/app/live_session.h): the scenario has a
+/// `plan:` and no program was given. The scripted operator then works in the station's virtual
+/// world and the station generates the commands (in-process mode only).
+bool live_session(const RunOptions& options, const scenario::Scenario& scenario);
 
 /// The program path used when RunOptions::program is empty: the scenario's path with .tp.
 std::string default_program(const std::string& scenario);

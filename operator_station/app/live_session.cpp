@@ -1,0 +1,356 @@
+#include "operator_station/app/live_session.h"
+
+#include "common/robot/geometry.h"
+#include "common/robot/kinematics.h"
+#include "operator_station/operator/plan.h"
+#include "operator_station/world/scene.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace teleprog::station {
+namespace {
+
+using geometry::Pose;
+using geometry::Vector3;
+
+geometry::Pose to_pose(const transport::PoseValue& v) {
+  const Eigen::Quaterniond q(v.q_wxyz[0], v.q_wxyz[1], v.q_wxyz[2], v.q_wxyz[3]);
+  return geometry::make_pose(q.normalized().toRotationMatrix(), Vector3(v.p_m[0], v.p_m[1], v.p_m[2]));
+}
+
+cmdgen::MotionMode motion_mode(filter::Mode m) {
+  switch (m) {
+    case filter::Mode::free_general: return cmdgen::MotionMode::kFree;
+    case filter::Mode::free_freeze_position: return cmdgen::MotionMode::kFreeFrozenPosition;
+    case filter::Mode::free_freeze_orientation: return cmdgen::MotionMode::kFreeFrozenOrientation;
+    case filter::Mode::freeze: return cmdgen::MotionMode::kFreeze;
+    case filter::Mode::slide: return cmdgen::MotionMode::kSlide;
+    case filter::Mode::pivot: return cmdgen::MotionMode::kPivot;
+    case filter::Mode::push: return cmdgen::MotionMode::kPush;
+    case filter::Mode::push_align: return cmdgen::MotionMode::kPivot;
+  }
+  return cmdgen::MotionMode::kFree;
+}
+
+/// A contact in W re-expressed in B (points moved, directions rotated).
+world::Contact to_base(const world::Contact& c, const Pose& X_BW) {
+  world::Contact b = c;
+  const auto R = X_BW.linear();
+  b.p_W = X_BW * c.p_W;
+  b.c1_W = X_BW * c.c1_W;
+  b.c2_W = X_BW * c.c2_W;
+  b.pivot_W = X_BW * c.pivot_W;
+  b.n_W = R * c.n_W;
+  b.e_W = R * c.e_W;
+  return b;
+}
+
+scripted::Plan plan_of(const scenario::Scenario& s) {
+  if (!s.plan) throw std::invalid_argument(s.source + ": the scenario has no plan: section");
+  return scripted::load_plan(*s.plan);
+}
+
+master::LoopParams loop_params_for(const scenario::Scenario& s, double loop_rate_hz) {
+  if (!(loop_rate_hz > 0) || !std::isfinite(loop_rate_hz)) {
+    throw std::invalid_argument("LiveSessionConfig.loop_rate_hz: must be finite and > 0, got " +
+                                std::to_string(loop_rate_hz));
+  }
+  master::LoopParams p;
+  const double input_hz = s.plan ? scripted::load_plan(*s.plan).op.input_rate_hz : 30.0;
+  p.period_s = 1.0 / std::max(loop_rate_hz, input_hz);
+  // A device workspace with room for the plan's motions (the scripted operator does not
+  // reindex) and a wide twist range.
+  p.device.half_extents_m = Vector3(0.6, 0.6, 0.6);
+  p.device.max_twist_rad = 2.0;
+  return p;
+}
+
+world::Scene scene_of(const scenario::Scenario& s) {
+  if (s.source.empty()) throw std::invalid_argument("the scenario has no source file to read its scene from");
+  world::Scene scene = world::load_scene_file(s.source);
+  if (scene.find(kToolName) != nullptr) {
+    throw std::invalid_argument(s.source + ": scene object name '" + kToolName +
+                                "' is reserved for the live session's tool");
+  }
+  return scene;
+}
+
+}  // namespace
+
+geometry::Pose LiveSession::initial_X_WE(const scenario::Scenario& s) {
+  const auto& model = s.robot.model;
+  if (s.robot.initial_given) return model.X_WB * robot::flange_pose(model, s.robot.q0);
+  return geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(),
+                             model.X_WB * Vector3(0.65, -0.15, 0.30));
+}
+
+world::Object LiveSession::tool_object(double opening_m, const geometry::Pose& X_WE) {
+  const robot::GripperGeometry g = robot::parallel_jaw_gripper(opening_m);
+  Vector3 lo = Vector3::Constant(1e9), hi = Vector3::Constant(-1e9);
+  for (const auto* f : {&g.finger_left, &g.finger_right}) {
+    for (const auto& v : f->vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  }
+  world::Object o;
+  o.name = kToolName;
+  const Pose X_ET = geometry::make_pose(geometry::Matrix3::Identity(), 0.5 * (lo + hi));
+  o.X_WO = X_WE * X_ET;
+  o.shape = world::Polyhedron::box(hi - lo);
+  o.pieces = {o.shape};
+  o.fixed = false;
+  o.movable = true;
+  return o;
+}
+
+LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig config)
+    : config_(std::move(config)),
+      X_WB_(scenario.robot.model.X_WB),
+      scene_(scene_of(scenario)),
+      gripper_opening_m_(scenario.robot.gripper_opening_m.value_or(0.06)),
+      loop_params_(loop_params_for(scenario, config_.loop_rate_hz)),
+      op_(plan_of(scenario), loop_params_),
+      gen_(config_.generator),
+      supervisor_(config_.supervisor) {
+  if (config_.max_recoveries < 0) {
+    throw std::invalid_argument("LiveSessionConfig.max_recoveries: must be >= 0, got " +
+                                std::to_string(config_.max_recoveries));
+  }
+  world::Scene with_tool = scene_;
+  with_tool.objects.push_back(tool_object(gripper_opening_m_, initial_X_WE(scenario)));
+  scripted::check_plan(op_.plan(), with_tool);
+  rebuild_world(initial_X_WE(scenario));
+}
+
+void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
+  for (auto it = pending_updates_.begin(); it != pending_updates_.end(); it = pending_updates_.erase(it)) {
+    for (auto& o : scene_.objects) {
+      if (o.name == it->first) o.X_WO = it->second;
+    }
+  }
+  world::Scene scene = scene_;
+  scene.objects.push_back(tool_object(gripper_opening_m_, X_WE));
+  loop_.reset();  // it refers to the old world
+  world_ = std::make_unique<world::World>(std::move(scene), config_.world, X_WE);
+  world_->grasp(kToolName);
+  loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);
+}
+
+int LiveSession::step_at(double t_s) const {
+  int step = 0;
+  for (const auto& [t, s] : sample_steps_) {
+    if (t > t_s + 1e-9) break;
+    step = s;
+  }
+  return step;
+}
+
+void LiveSession::submit(cmdgen::GeneratedStream stream, double now_s) {
+  const std::uint64_t first_seq = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+  const std::uint64_t id = supervisor_.submit(stream.commands, now_s);
+  if (id != 0) {
+    stream_step_[id] = step_at(stream.t_end_s);
+    if (sink_) sink_(id, first_seq, stream.commands);
+  }
+  streams_.push_back(std::move(stream));
+}
+
+void LiveSession::cycle(double t_s) {
+  // Sensed poses are applied where they cannot break a contact of the virtual tool.
+  if (!pending_updates_.empty() && loop_->last_world().contacts.empty()) rebuild_world(world_->X_WE());
+
+  const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
+  scripted::apply_events(out, *loop_, *world_);
+  const master::LoopStep& ls = loop_->step(out.sample);
+  const world::StepResult& w = loop_->last_world();
+
+  const Pose X_BW = X_WB_.inverse();
+  cmdgen::Sample s;
+  s.t_s = t_s;
+  s.X_WE = X_BW * world_->X_WE();
+  s.mode = motion_mode(ls.mode);
+  s.contacts.reserve(w.contacts.size());
+  for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
+  if (s.mode == cmdgen::MotionMode::kPush) {
+    const filter::PushState& push = loop_->modes().push();
+    Vector3 p = Vector3::Zero();
+    int n = 0;
+    for (const auto& c : w.constraints) {
+      if (c.object2 == push.pushed_object) {
+        p += world_->X_WE().translation() + c.p_EoC_W;
+        ++n;
+      }
+    }
+    if (n > 0) p /= n;
+    s.push = cmdgen::PushContact{X_BW * p, X_BW.linear() * push.n_p_W};
+  }
+  for (const auto& e : out.events) {
+    if (e.kind == scripted::EventKind::grasp) {
+      s.gripper = cmdgen::GripperEvent{cmdgen::GripperEvent::Kind::kGrasp, e.object + ".side1", e.object + ".side2"};
+    } else if (e.kind == scripted::EventKind::release) {
+      s.gripper = cmdgen::GripperEvent{cmdgen::GripperEvent::Kind::kRelease, "", ""};
+    } else if (e.kind == scripted::EventKind::insert) {
+      cmdgen::InsertRequest r;
+      r.peg = world_->held() + ".tip";
+      r.hole = e.insert.hole;
+      r.axis_W = X_BW.linear() * -Vector3::UnitZ();
+      r.depth_m = e.insert.depth_m;
+      r.clearance_m = std::max(e.insert.clearance_m, 1e-5);  // the generator needs > 0
+      s.insert = r;
+    }
+  }
+  sample_steps_.emplace_back(t_s, std::min(op_.current_step(), static_cast<int>(op_.plan().steps.size()) - 1));
+  last_sample_s_ = t_s;
+  for (auto& g : gen_.step(s)) submit(std::move(g), t_s);
+
+  if (op_.failed()) {
+    failure_ = "the operator's plan failed in the virtual world: " + op_.failure();
+    return;
+  }
+  if (op_.done()) {
+    if (auto g = gen_.flush()) submit(std::move(*g), t_s);
+    plan_done_s_ = t_s;
+    state_ = State::kFinished;
+  }
+}
+
+std::vector<transport::Message> LiveSession::step(double now_s) {
+  std::vector<transport::Message> out;
+  if (start_s_ < 0) {
+    start_s_ = now_s;
+    t_loop_s_ = now_s;
+  }
+  if (!failure_) {
+    if (auto e = supervisor_.take_error()) begin_recovery(*e, now_s, out);
+  }
+  if (!failure_ && state_ == State::kAwaitingEnvironment) {
+    if (env_request_s_ < 0) {
+      finish_recovery(now_s, out);
+    } else if (now_s - env_request_s_ > config_.environment_timeout_s) {
+      transport::OperatorControl c;
+      c.header = {config_.supervisor.source, 0, now_s};
+      c.kind = transport::OperatorControl::Kind::kRequestEnvironment;
+      c.stream_id = error_ ? error_->stream_id : 0;
+      c.seq = error_ ? error_->seq : 0;
+      out.emplace_back(c);
+      env_request_s_ = now_s;
+    }
+  }
+  if (!failure_ && state_ == State::kRunning) {
+    const double dt = loop_params_.period_s;
+    while (t_loop_s_ + dt <= now_s + 1e-9) {
+      t_loop_s_ += dt;
+      cycle(t_loop_s_);
+      if (failure_ || state_ != State::kRunning) break;
+    }
+  }
+  for (auto& m : supervisor_.step(now_s)) out.push_back(std::move(m));
+  return out;
+}
+
+void LiveSession::begin_recovery(const supervisor::RemoteError& e, double now_s,
+                                 std::vector<transport::Message>& out) {
+  error_ = e;
+  error_out_ = e;
+  if (recoveries_ >= config_.max_recoveries) {
+    failure_ = "remote error at seq " + std::to_string(e.seq) + " (" + e.op + "): " + e.reason +
+               "; giving up after " + std::to_string(recoveries_) + " recoveries";
+    out.emplace_back(supervisor_.abort(now_s));
+    return;
+  }
+  op_.hold();
+  state_ = State::kAwaitingEnvironment;
+  // The rollback needs the workcell's sensed environment (a failed guard senses nothing).
+  transport::OperatorControl c;
+  c.header = {config_.supervisor.source, 0, now_s};
+  c.kind = transport::OperatorControl::Kind::kRequestEnvironment;
+  c.stream_id = e.stream_id;
+  c.seq = e.seq;
+  out.emplace_back(c);
+  env_request_s_ = now_s;
+}
+
+void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>& out) {
+  // Roll the virtual world back to the workcell's state: E where the remote reported it, the
+  // model at the sensed poses.
+  rebuild_world(to_pose(error_->X_WE));
+  gen_.reset();
+  recovered_below_seq_ = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+  out.emplace_back(supervisor_.resume(now_s));
+  const auto it = stream_step_.find(error_->stream_id);
+  const int step = it != stream_step_.end() ? it->second : std::max(0, op_.current_step() - 1);
+  op_.restart_step(static_cast<std::size_t>(step));
+  ++recoveries_;
+  state_ = State::kRunning;
+  plan_done_s_ = -1;
+  t_loop_s_ = std::max(now_s, last_sample_s_);
+  error_.reset();
+}
+
+void LiveSession::on_message(const transport::Message& message, double now_s) {
+  if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
+    for (const auto& o : u->objects) {
+      const world::Object* modelled = scene_.find(o.name);
+      if (modelled == nullptr) continue;  // not in the model (the model gains no objects here)
+      const Pose X_WO = to_pose(o.X_WO);
+      const double moved_m = (X_WO.translation() - modelled->X_WO.translation()).norm();
+      const double turned_rad = Eigen::AngleAxisd(modelled->X_WO.linear().transpose() * X_WO.linear()).angle();
+      if (moved_m > 1e-7 || turned_rad > 1e-7) {
+        pending_updates_[o.name] = X_WO;
+      } else {
+        pending_updates_.erase(o.name);
+      }
+    }
+    if (state_ == State::kAwaitingEnvironment && u->reason == "request") env_request_s_ = -1;  // answered
+    return;
+  }
+  supervisor_.on_message(message, now_s);
+}
+
+bool LiveSession::done() const {
+  if (failure_) return true;
+  return state_ == State::kFinished && !supervisor_.halted() && supervisor_.idle();
+}
+
+std::optional<supervisor::RemoteError> LiveSession::take_error() {
+  auto e = std::move(error_out_);
+  error_out_.reset();
+  return e;
+}
+
+ProgramSummary LiveSession::summary() const {
+  ProgramSummary s;
+  s.start_s = start_s_;
+  s.operator_time_s = plan_done_s_ >= 0 ? plan_done_s_ - start_s_ : std::max(0.0, t_loop_s_ - start_s_);
+  s.stats = supervisor_.stats();
+  const auto& commands = supervisor_.commands();
+  bool all_done = state_ == State::kFinished && !failure_ && !supervisor_.halted() && !commands.empty();
+  double last = -1;
+  for (const auto& c : commands) {
+    const bool recovered = c.seq < recovered_below_seq_;
+    if (recovered) {
+      all_done = all_done && supervisor::is_final(c.state);
+    } else {
+      all_done = all_done && c.state == supervisor::CommandState::kDone;
+      if (s.failure_reason.empty() && (c.state == supervisor::CommandState::kFailed ||
+                                       c.state == supervisor::CommandState::kRejected)) {
+        s.failure_reason = "seq " + std::to_string(c.seq) + " " + lang::op_name(c.command.op) + " " +
+                           supervisor::state_name(c.state) + ": " + c.reason;
+      }
+    }
+    if (supervisor::is_final(c.state)) last = std::max(last, c.finished_s);
+  }
+  if (failure_) s.failure_reason = *failure_;
+  s.success = all_done;
+  s.last_confirmation_s = last;
+  s.task_time_s = all_done && last >= 0 ? last - start_s_ : -1;
+  if (!all_done && s.failure_reason.empty()) s.failure_reason = "unfinished";
+  return s;
+}
+
+}  // namespace teleprog::station

@@ -1,0 +1,208 @@
+// The live session in process: the scripted operator of scenarios/slide_to_wall.yaml works in
+// the station's virtual world, the station generates and sends the commands, the simulated
+// workcell executes them across the in-memory link; and a remote error (a guarded approach that
+// misses a table lower than its maximum overtravel) is recovered by rollback, model update and a
+// re-run of the failed plan step.
+#include "common/config/config.h"
+#include "common/scenario/scenario.h"
+#include "operator_station/app/live_session.h"
+#include "common/time/clock.h"
+#include "link_emulator/link/in_memory_link.h"
+#include "link_emulator/link/profile.h"
+#include "remote_workcell/app/workcell_runner.h"
+#include "tools/run/run.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace teleprog::run {
+namespace {
+
+const std::string kScenario = TELEPROG_SOURCE_DIR "/scenarios/slide_to_wall.yaml";
+
+RunOptions options(const std::string& scenario, const std::string& link) {
+  RunOptions o;
+  o.scenario = scenario;
+  o.link = std::string(TELEPROG_SOURCE_DIR "/configs/links/") + link + ".yaml";
+  o.max_time_s = 300;
+  return o;
+}
+
+/// slide_to_wall.yaml with the table's truth offset replaced, written next to the original (the
+/// robot file path is relative to the scenario's folder).
+std::string with_table_offset(double dz_m, const std::string& tag) {
+  std::ifstream in(kScenario);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string out_text = std::regex_replace(
+      text.str(), std::regex(R"(dxyz_m: \[0\.0, 0\.0, -0\.002\])"),
+      "dxyz_m: [0.0, 0.0, " + std::to_string(dz_m) + "]");
+  EXPECT_NE(out_text, text.str()) << "the truth offset line of slide_to_wall.yaml changed";
+  const std::string path = TELEPROG_BINARY_DIR "/live_test_" + tag + ".yaml";
+  std::ofstream(path) << out_text;
+  return path;
+}
+
+TEST(LiveSession, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
+  const auto s = scenario::load_scenario(kScenario);
+  const geometry::Pose X_WE = station::LiveSession::initial_X_WE(s);
+  // The workcell's own start (its simulated flange before any step, FK of its q0): the same
+  // pose to the IK's round-off.
+  const workcell::WorkcellRunner wc(s, s.robot.model);
+  const geometry::Pose X_WE_remote = wc.observe().X_WE;
+  EXPECT_NEAR((X_WE.translation() - X_WE_remote.translation()).norm(), 0, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(X_WE.linear().transpose() * X_WE_remote.linear()).angle(), 0, 1e-9);
+  EXPECT_NEAR(X_WE.linear().col(2).dot(-geometry::Vector3::UnitZ()), 1.0, 1e-12);  // flange down
+  // The tool box's bottom face is at the finger tips: 0.05625 + 0.025 + 0.07 m along z6.
+  const auto tool = station::LiveSession::tool_object(0.06, X_WE);
+  const auto X_ET = X_WE.inverse() * tool.X_WO;
+  double z_max = -1;
+  for (const auto& v : tool.shape.vertices()) z_max = std::max(z_max, (X_ET * v).z());
+  EXPECT_NEAR(z_max, 0.15125, 1e-9);
+}
+
+TEST(LiveSession, TheLivePlanSucceedsOverLanAndEarthMoonWithEveryGeneratedStreamExecuted) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const std::string out = TELEPROG_BINARY_DIR "/live_test_commands.tp";
+    auto o = options(kScenario, link);
+    o.commands_out = out;
+    const auto r = run_scenario(o);
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 0u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 0u) << link;
+    // Every generated command was sent and confirmed done.
+    EXPECT_GT(r.summary.stats.commands_sent, 5u) << link;
+    EXPECT_EQ(r.summary.stats.commands_executed, r.summary.stats.commands_sent) << link;
+    EXPECT_GT(r.summary.operator_time_s, 2.0) << link;  // ~0.06 + 0.02 + 0.05 + 0.06 m at 0.05 m/s
+    EXPECT_GT(r.summary.task_time_s, r.summary.operator_time_s) << link;
+    // The generated program contains the guarded approach and the slide.
+    std::ifstream in(out);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("GuardForce"), std::string::npos) << text.str();
+    EXPECT_NE(text.str().find("Slide"), std::string::npos) << text.str();
+    std::remove(out.c_str());
+  }
+}
+
+TEST(LiveSession, AMissedGuardIsRecoveredByRollbackModelUpdateAndRetry) {
+  // 10 mm lower than modelled: beyond the guarded move's 4 mm maximum overtravel.
+  const std::string path = with_table_offset(-0.010, "miss");
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(path, link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+  }
+  std::remove(path.c_str());
+}
+
+TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
+  auto a = run_scenario(options(kScenario, "leo_tdrss"));
+  auto b = run_scenario(options(kScenario, "leo_tdrss"));
+  a.wall_time_s = b.wall_time_s = 0;
+  EXPECT_EQ(station::to_json(a), station::to_json(b));
+}
+
+TEST(LiveSession, ALiveScenarioIsRefusedInDistributedModeNamingTheFile) {
+  auto o = options(kScenario, "lan");
+  o.mode = "distributed";
+  try {
+    run_scenario(o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("slide_to_wall.yaml: a live session"), std::string::npos) << e.what();
+  }
+}
+
+/// The in-process composition of tools/run/run.cpp, driven here so the session can be inspected.
+struct Driven {
+  std::vector<supervisor::RemoteError> errors;
+  bool finished = false;
+};
+
+Driven drive(station::LiveSession& session, const scenario::Scenario& s, const std::string& link) {
+  time::SimulatedClock clock(0.0);
+  const auto profile = link::load_profile(std::string(TELEPROG_SOURCE_DIR "/configs/links/") + link + ".yaml");
+  link::InMemoryLink channel(profile, 1, clock);
+  workcell::WorkcellRunner wc(s, s.robot.model);
+  Driven d;
+  bool up = false;
+  while (clock.now_s() < 300) {
+    const double now = clock.now_s();
+    for (const auto& m : channel.station().take()) {
+      up = up || std::holds_alternative<transport::WorkcellState>(m);
+      session.on_message(m, now);
+    }
+    if (up) {
+      if (session.done()) {
+        d.finished = true;
+        break;
+      }
+      for (const auto& m : session.step(now)) channel.station().publish(m);
+      if (auto e = session.take_error()) d.errors.push_back(*e);
+    }
+    for (const auto& m : channel.workcell().take()) {
+      for (const auto& r : wc.on_message(m)) channel.workcell().publish(r);
+    }
+    for (const auto& m : wc.step(wc.physics_dt_s())) channel.workcell().publish(m);
+    clock.advance_to(wc.time_s());
+  }
+  return d;
+}
+
+double table_top_z(const station::LiveSession& session) {
+  const auto* table = session.world().scene().find("table");
+  EXPECT_NE(table, nullptr);
+  return table ? table->X_WO.translation().z() + 0.025 : 0.0;  // box 0.05 m high
+}
+
+TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
+  const auto s = scenario::load_scenario(kScenario);
+  station::LiveSession session(s, station::LiveSessionConfig{});
+  EXPECT_NEAR(table_top_z(session), 0.07, 1e-12);
+  const Driven d = drive(session, s, "lan");
+  ASSERT_TRUE(d.finished);
+  EXPECT_TRUE(session.summary().success) << session.summary().failure_reason;
+  EXPECT_TRUE(d.errors.empty());
+  // The guarded approach's EnvironmentUpdate carries the true table (2 mm lower); the session
+  // applies it after lift-off (the last step moves away from the table). The workcell reports
+  // the pose of its Bullet body (settled on the floor within a micrometre or so).
+  EXPECT_NEAR(table_top_z(session), 0.068, 1e-4);
+}
+
+TEST(LiveSession, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableWhereItWasSensed) {
+  const std::string path = with_table_offset(-0.010, "model");
+  const auto s = scenario::load_scenario(path);
+  station::LiveSession session(s, station::LiveSessionConfig{});
+  const Driven d = drive(session, s, "earth_moon");
+  std::remove(path.c_str());
+  ASSERT_TRUE(d.finished);
+  const auto summary = session.summary();
+  EXPECT_TRUE(summary.success) << summary.failure_reason;
+  EXPECT_EQ(session.recoveries(), 1);
+  ASSERT_EQ(d.errors.size(), 1u);
+  const auto& e = d.errors.front();
+  EXPECT_EQ(e.op, "Move");
+  // The failed guarded move is the generated approach; it stopped at its maximum overtravel
+  // (4 mm past the modelled top at z = 0.07), i.e. with the finger tips ~ 0.066 above a table
+  // whose top is truly at 0.06: flange at 0.066 + 0.15125 (give or take the servo's 1 mm).
+  EXPECT_NEAR(e.X_WE.p_m[2], 0.066 + 0.15125, 1.5e-3);
+  EXPECT_NEAR(table_top_z(session), 0.06, 1e-4);
+  // Commands sent after the failed one were dropped (the operator was ahead by a round trip);
+  // every other command, including all generated after the resume, was done.
+  std::uint64_t dropped = 0;
+  for (const auto& c : session.supervisor().commands()) {
+    dropped += c.state == supervisor::CommandState::kDropped || c.state == supervisor::CommandState::kDiscarded;
+  }
+  EXPECT_EQ(dropped, e.dropped.size());
+  EXPECT_EQ(summary.stats.commands_executed + 1 + dropped, summary.stats.commands_sent);
+}
+
+}  // namespace
+}  // namespace teleprog::run
