@@ -168,6 +168,10 @@ void LiveSession::cycle(double t_s) {
   scripted::apply_events(out, *loop_, *world_);
   const master::LoopStep& ls = loop_->step(out.sample);
   const world::StepResult& w = loop_->last_world();
+  const bool refused = w.status == world::StepStatus::refused_unwanted_collision;
+  if (refused && !refusing_) ++unwanted_collisions_;
+  refusing_ = refused;
+  max_penetration_m_ = std::max(max_penetration_m_, -w.min_distance_m);
 
   const Pose X_BW = X_WB_.inverse();
   cmdgen::Sample s;
@@ -322,6 +326,8 @@ std::optional<supervisor::RemoteError> LiveSession::take_error() {
   error_out_.reset();
   return e;
 }
+
+geometry::Pose LiveSession::virtual_X_WE() const { return world_->X_WE(); }
 
 ProgramSummary LiveSession::summary() const {
   ProgramSummary s;

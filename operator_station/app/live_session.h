@@ -86,6 +86,12 @@ class LiveSession {
   ProgramSummary summary() const;
 
   const supervisor::Supervisor& supervisor() const { return supervisor_; }
+  /// Unwanted collisions the virtual world refused (counted once per episode of refusals).
+  std::uint64_t unwanted_collisions() const { return unwanted_collisions_; }
+  /// Deepest penetration seen in the virtual world (0 when the world never interpenetrated).
+  double max_penetration_m() const { return max_penetration_m_; }
+  /// The virtual wrist E in W now (the workcell's flange when the task is done).
+  geometry::Pose virtual_X_WE() const;
   const world::World& world() const { return *world_; }
   const scripted::ScriptedOperator& op() const { return op_; }
   int recoveries() const { return recoveries_; }
@@ -135,6 +141,9 @@ class LiveSession {
   int recoveries_ = 0;
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed/dropped
   std::optional<std::string> failure_;
+  std::uint64_t unwanted_collisions_ = 0;
+  bool refusing_ = false;
+  double max_penetration_m_ = 0.0;
 };
 
 }  // namespace teleprog::station

@@ -1,4 +1,4 @@
-// The live session in process: the scripted operator of scenarios/slide_to_wall.yaml works in
+// The live session in process: the scripted operator of scenarios/table_slide.yaml works in
 // the station's virtual world, the station generates and sends the commands, the simulated
 // workcell executes them across the in-memory link; and a remote error (a guarded approach that
 // misses a table lower than its maximum overtravel) is recovered by rollback, model update and a
@@ -23,7 +23,7 @@
 namespace teleprog::run {
 namespace {
 
-const std::string kScenario = TELEPROG_SOURCE_DIR "/scenarios/slide_to_wall.yaml";
+const std::string kScenario = TELEPROG_SOURCE_DIR "/scenarios/table_slide.yaml";
 
 RunOptions options(const std::string& scenario, const std::string& link) {
   RunOptions o;
@@ -33,7 +33,7 @@ RunOptions options(const std::string& scenario, const std::string& link) {
   return o;
 }
 
-/// slide_to_wall.yaml with the table's truth offset replaced, written next to the original (the
+/// table_slide.yaml with the table's truth offset replaced, written next to the original (the
 /// robot file path is relative to the scenario's folder).
 std::string with_table_offset(double dz_m, const std::string& tag) {
   std::ifstream in(kScenario);
@@ -42,7 +42,7 @@ std::string with_table_offset(double dz_m, const std::string& tag) {
   const std::string out_text = std::regex_replace(
       text.str(), std::regex(R"(dxyz_m: \[0\.0, 0\.0, -0\.002\])"),
       "dxyz_m: [0.0, 0.0, " + std::to_string(dz_m) + "]");
-  EXPECT_NE(out_text, text.str()) << "the truth offset line of slide_to_wall.yaml changed";
+  EXPECT_NE(out_text, text.str()) << "the truth offset line of table_slide.yaml changed";
   const std::string path = TELEPROG_BINARY_DIR "/live_test_" + tag + ".yaml";
   std::ofstream(path) << out_text;
   return path;
@@ -102,6 +102,18 @@ TEST(LiveSession, AMissedGuardIsRecoveredByRollbackModelUpdateAndRetry) {
   std::remove(path.c_str());
 }
 
+TEST(LiveSession, TheReportCarriesTheVirtualWorldFigures) {
+  const auto r = run_scenario(options(kScenario, "lan"));
+  ASSERT_TRUE(r.summary.success) << r.summary.failure_reason;
+  ASSERT_TRUE(r.unwanted_collisions && r.max_penetration_m && r.final_pose_error_m && r.final_pose_error_rad);
+  EXPECT_EQ(*r.unwanted_collisions, 0u);
+  EXPECT_EQ(*r.max_penetration_m, 0.0) << "the virtual world never interpenetrates";
+  // The virtual wrist and the real flange end within a centimetre and a few degrees: the truth
+  // moved the table by 2 mm, the trajectory filter's tunnel is 2 mm, the wrist is compliant.
+  EXPECT_LT(*r.final_pose_error_m, 0.01);
+  EXPECT_LT(*r.final_pose_error_rad, 0.05);
+}
+
 TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
   auto a = run_scenario(options(kScenario, "leo_tdrss"));
   auto b = run_scenario(options(kScenario, "leo_tdrss"));
@@ -116,7 +128,7 @@ TEST(LiveSession, ALiveScenarioIsRefusedInDistributedModeNamingTheFile) {
     run_scenario(o);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("slide_to_wall.yaml: a live session"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("table_slide.yaml: a live session"), std::string::npos) << e.what();
   }
 }
 

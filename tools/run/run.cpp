@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <sys/wait.h>
 #include <thread>
+#include <type_traits>
 
 extern char** environ;
 
@@ -98,6 +99,14 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
   station::RunReport report;
   report.summary = session.summary();
   report.downlink_bytes = downlink_bytes;
+  if constexpr (std::is_same_v<Session, station::LiveSession>) {
+    // Virtual-world figures: the operator's model against what really happened remotely.
+    report.unwanted_collisions = session.unwanted_collisions();
+    report.max_penetration_m = session.max_penetration_m();
+    const geometry::Pose X_WE_remote = workcell.observe().X_WE;
+    report.final_pose_error_m = geometry::translation_distance(session.virtual_X_WE(), X_WE_remote);
+    report.final_pose_error_rad = geometry::rotation_angle(session.virtual_X_WE(), X_WE_remote);
+  }
   report.wall_time_s = time::SteadyClock::steady_now_s() - wall_start_s;
   return report;
 }
