@@ -3,6 +3,9 @@
 //                    [--commands-out C.tp] [--report R.json]
 //       sends a written teleprogram stream by stream (paced as an operator working ahead in the
 //       virtual world would close them), supervises what is in flight and reports the outcome;
+//   operator_station --scenario S.yaml (with a plan:, no --program)
+//       the live session: the scripted operator works in the virtual world, the station
+//       generates the commands, sends and supervises them, recovers from remote errors;
 //   operator_station   checks the link: Ping command streams, measured round trips.
 // Exit status: 0 success (all pings answered / every command done), 1 failure, 2 bad input.
 #include "common/log/log.h"
@@ -12,7 +15,9 @@
 #include "idl/dds/dds_endpoint.h"
 #include "common/lang/parser.h"
 #include "link_emulator/link/profile.h"
+#include "common/scenario/scenario.h"
 #include "operator_station/app/link_check.h"
+#include "operator_station/app/live_session.h"
 #include "operator_station/app/program_session.h"
 #include "operator_station/app/report.h"
 #include "operator_station/cmdgen/command_writer.h"
@@ -25,6 +30,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 namespace tp = teleprog;
 
@@ -36,18 +42,32 @@ double retransmit_timeout(const std::optional<tp::link::LinkProfile>& link) {
   return 2.0 * (link->uplink.delay_s + link->downlink.delay_s) + 2.0;
 }
 
-int run_program(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, const tp::lang::Program& program,
-                const std::string& policy_name, const std::optional<tp::link::LinkProfile>& link,
-                const std::string& commands_out, const std::string& report_path,
-                const std::string& program_path, const std::string& scenario, std::uint64_t seed,
-                double operator_speed, double duration_s) {
+struct RunSettings {
+  std::string policy_name;
+  std::optional<tp::link::LinkProfile> link;
+  std::string commands_out, report_path, program_path, scenario;
+  std::uint64_t seed = 1;
+  double duration_s = 0;
+};
+
+tp::supervisor::SupervisorConfig supervisor_config(const RunSettings& r) {
+  tp::supervisor::SupervisorConfig c;
+  c.policy = tp::supervisor::policy_from_name(r.policy_name);
+  c.retransmit_timeout_s = retransmit_timeout(r.link);
+  c.wire_size = &tp::dds::serialized_size;
+  return c;
+}
+
+// Runs a station session (a written teleprogram, or the live operator of a scenario's plan) over
+// the endpoint until it is done, then prints and writes its report.
+template <class Session>
+int run_session(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, Session& session,
+                const RunSettings& r) {
   const double wall_start_s = tp::time::SteadyClock::steady_now_s();
-  tp::station::ProgramSessionConfig config;
-  config.supervisor.policy = tp::supervisor::policy_from_name(policy_name);
-  config.supervisor.retransmit_timeout_s = retransmit_timeout(link);
-  config.supervisor.wire_size = &tp::dds::serialized_size;
-  config.operator_speed_m_per_s = operator_speed;
-  tp::station::ProgramSession session(program, config);
+  const auto& commands_out = r.commands_out;
+  const auto& report_path = r.report_path;
+  const auto& link = r.link;
+  const double duration_s = r.duration_s;
   std::ofstream commands;
   if (!commands_out.empty()) {
     commands.open(commands_out);
@@ -57,6 +77,7 @@ int run_program(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, co
     });
   }
   std::uint64_t downlink_bytes = 0;
+  std::optional<tp::transport::WorkcellState> last_state;
   const double start_s = clock.now_s();
   while (!tp::runtime::stop_requested() && !session.done()) {
     const double now_s = clock.now_s();
@@ -66,6 +87,7 @@ int run_program(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, co
       if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
         downlink_bytes += tp::dds::serialized_size(message);
       }
+      if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
       session.on_message(message, clock.now_s());
       if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
         std::printf("ALERT %s: %s\n", alert->code.c_str(), alert->message.c_str());
@@ -84,15 +106,28 @@ int run_program(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, co
                 c.termination.c_str(), c.reason.c_str());
   }
   tp::station::RunReport report;
-  report.scenario = scenario;
-  report.program = program_path;
+  report.scenario = r.scenario;
+  report.program = r.program_path;
   report.link_profile = link ? link->name : "";
-  report.policy = policy_name;
+  report.policy = r.policy_name;
   report.mode = "distributed";
-  report.seed = seed;
+  report.seed = r.seed;
   report.one_way_delay_s = link ? link->uplink.delay_s : 0.0;
   report.summary = session.summary();
   report.downlink_bytes = downlink_bytes;
+  if constexpr (std::is_same_v<Session, tp::station::LiveSession>) {
+    report.unwanted_collisions = session.unwanted_collisions();
+    report.max_penetration_m = session.max_penetration_m();
+    if (last_state) {
+      // The remote flange as last reported against the virtual wrist.
+      const auto& p = last_state->X_WE;
+      const tp::geometry::Pose X_WE_remote = tp::geometry::make_pose(
+          Eigen::Quaterniond(p.q_wxyz[0], p.q_wxyz[1], p.q_wxyz[2], p.q_wxyz[3]).toRotationMatrix(),
+          Eigen::Vector3d(p.p_m[0], p.p_m[1], p.p_m[2]));
+      report.final_pose_error_m = tp::geometry::translation_distance(session.virtual_X_WE(), X_WE_remote);
+      report.final_pose_error_rad = tp::geometry::rotation_angle(session.virtual_X_WE(), X_WE_remote);
+    }
+  }
   report.wall_time_s = tp::time::SteadyClock::steady_now_s() - wall_start_s;
   const auto& s = report.summary;
   std::printf("%s: task time %.2f s (operator %.2f s), %llu commands in %llu streams, %llu executed, "
@@ -151,13 +186,15 @@ int main(int argc, char** argv) {
   app.add_option("--link", link_path, "Link profile in use (for the retransmit timeout and the report)");
   app.add_option("--commands-out", commands_out, "Write the text of every uplinked stream here");
   app.add_option("--report", report_path, "Write the run report (docs/report_schema.md) here");
-  app.add_option("--scenario", scenario_path, "Scenario name recorded in the report");
+  app.add_option("--scenario", scenario_path,
+                 "Scenario YAML; without --program its plan: drives a live scripted operator");
   app.add_option("--seed", seed, "Run seed recorded in the report");
   app.add_option("--operator-speed", operator_speed, "Operator pace in the virtual world [m/s]")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   std::optional<tp::lang::Program> program;
+  std::optional<tp::scenario::Scenario> live_scenario;  // a scenario with a plan: the live operator
   std::optional<tp::link::LinkProfile> link_profile;
   try {
     if (!link_path.empty()) link_profile = tp::link::load_profile(tp::runtime::find_project_file(link_path));
@@ -172,6 +209,9 @@ int main(int argc, char** argv) {
         return 2;
       }
       program = parsed.program;
+    } else if (!scenario_path.empty()) {
+      auto scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(scenario_path));
+      if (scenario.plan) live_scenario = std::move(scenario);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "operator_station: %s\n", e.what());
@@ -219,9 +259,22 @@ int main(int argc, char** argv) {
       return 1;
     }
     tp::log::info("link up after {:.3f} s", clock.now_s() - start_s);
+    RunSettings settings{policy_name, link_profile, commands_out, report_path, program_path,
+                         scenario_path, seed, duration_s};
     if (program) {
-      return run_program(endpoint, clock, *program, policy_name, link_profile, commands_out,
-                         report_path, program_path, scenario_path, seed, operator_speed, duration_s);
+      tp::station::ProgramSessionConfig config;
+      config.supervisor = supervisor_config(settings);
+      config.operator_speed_m_per_s = operator_speed;
+      tp::station::ProgramSession session(*program, config);
+      return run_session(endpoint, clock, session, settings);
+    }
+    if (live_scenario) {
+      tp::station::LiveSessionConfig config;
+      config.supervisor = supervisor_config(settings);
+      config.environment_timeout_s = retransmit_timeout(link_profile);
+      tp::station::LiveSession session(*live_scenario, config);
+      settings.program_path = "(live: plan of " + scenario_path + ")";
+      return run_session(endpoint, clock, session, settings);
     }
     while (!tp::runtime::stop_requested() && !link_check.done()) {
       const double now_s = clock.now_s();

@@ -121,17 +121,6 @@ TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
   EXPECT_EQ(station::to_json(a), station::to_json(b));
 }
 
-TEST(LiveSession, ALiveScenarioIsRefusedInDistributedModeNamingTheFile) {
-  auto o = options(kScenario, "lan");
-  o.mode = "distributed";
-  try {
-    run_scenario(o);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("table_slide.yaml: a live session"), std::string::npos) << e.what();
-  }
-}
-
 /// The in-process composition of tools/run/run.cpp, driven here so the session can be inspected.
 struct Driven {
   std::vector<supervisor::RemoteError> errors;

@@ -167,11 +167,14 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   const pid_t remote = spawn({bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b,
                               "--state-rate", std::to_string(1.0 / state_period_s(profile)),
                               "--log-level", "warn", "--rt-priority", "20"});
-  std::vector<std::string> station_args = {
-      bin + "/operator_station", "--domain", a, "--program", program_path, "--policy", o.policy,
-      "--link", link_path, "--scenario", o.scenario, "--seed", std::to_string(o.seed), "--report",
+  std::vector<std::string> station_args = {bin + "/operator_station", "--domain", a};
+  if (!program_path.empty()) {  // else the scenario's plan drives the live session
+    station_args.push_back("--program");
+    station_args.push_back(program_path);
+  }
+  station_args.insert(station_args.end(), {"--policy", o.policy, "--link", link_path, "--scenario", o.scenario, "--seed", std::to_string(o.seed), "--report",
       report_path, "--log-level", "warn", "--rt-priority", "20",
-      "--duration", std::to_string(o.max_time_s)};
+      "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) {
     station_args.push_back("--commands-out");
     station_args.push_back(o.commands_out);
@@ -201,6 +204,15 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   s.stats.retransmissions = j.at("retransmissions").get<std::uint64_t>();
   s.stats.uplink_bytes = j.at("uplink_bytes").get<std::uint64_t>();
   report.downlink_bytes = j.at("downlink_bytes").get<std::uint64_t>();
+  if (!j.at("unwanted_collisions").is_null()) {
+    report.unwanted_collisions = j.at("unwanted_collisions").get<std::uint64_t>();
+    report.max_penetration_m = j.at("max_penetration_m").get<double>();
+  }
+  if (!j.at("final_pose_error_m").is_null()) {
+    report.final_pose_error_m = j.at("final_pose_error_m").get<double>();
+    report.final_pose_error_rad = j.at("final_pose_error_rad").get<double>();
+  }
+  s.stats.statuses_inferred = j.at("statuses_inferred").get<std::uint64_t>();
   report.wall_time_s = j.at("wall_time_s").get<double>();
   return report;
 }
@@ -230,12 +242,9 @@ station::RunReport run_scenario(const RunOptions& o) {
   station::RunReport report;
   std::string program_path;
   if (live_session(o, scenario)) {
-    if (o.mode != "in-process") {
-      throw std::invalid_argument(scenario_path + ": a live session (a scenario with plan: and no "
-                                  "--program) runs in-process only");
-    }
     program_path = "(live: plan of " + scenario_path + ")";
-    report = in_process_live(resolved, scenario, profile);
+    report = o.mode == "in-process" ? in_process_live(resolved, scenario, profile)
+                                    : distributed(resolved, "", link_path);
   } else {
     program_path = runtime::find_project_file(o.program.empty() ? default_program(o.scenario) : o.program);
     const auto program = load_program(program_path);
