@@ -42,6 +42,11 @@ Matrix3 orthonormalize(const Matrix3& R) {
   return result;
 }
 
+Vector3 rotation_vector(const Matrix3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();
+}
+
 Matrix3 skew(const Vector3& a) {
   Matrix3 S;
   S << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;

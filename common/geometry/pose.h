@@ -31,6 +31,10 @@ double rotation_angle(const Pose& X_A1, const Pose& X_A2);
 /// Re-orthonormalises a nearly-rotation matrix (SVD projection onto SO(3)).
 Matrix3 orthonormalize(const Matrix3& R);
 
+/// Rotation vector (axis * angle, angle in [0, pi]) of a rotation matrix: the log map of SO(3).
+/// Zero for the identity. Precondition: R is a rotation.
+Vector3 rotation_vector(const Matrix3& R);
+
 /// Skew-symmetric cross-product matrix: skew(a) * b == a.cross(b).
 Matrix3 skew(const Vector3& a);
 

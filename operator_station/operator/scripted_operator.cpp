@@ -20,11 +20,7 @@ std::string num(double v) {
   return o.str();
 }
 
-/// Rotation vector of R (axis * angle, angle in [0, pi]).
-Vector3 rotation_vector(const Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.axis() * aa.angle();
-}
+using geometry::rotation_vector;
 
 /// The wrench whose deadband + gain give the raw rate `rate` (exact inverse, for gain > 0).
 Vector3 inverse_gain(const Vector3& rate, double gain, double band) {

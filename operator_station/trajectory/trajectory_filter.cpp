@@ -94,11 +94,6 @@ std::vector<std::size_t> filter(const std::vector<GeneralizedPosition>& samples,
   return kept;
 }
 
-geometry::Vector3 rotation_vector(const geometry::Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.axis() * aa.angle();
-}
-
 std::vector<GeneralizedPosition> to_generalized(const std::vector<geometry::Pose>& X_RE) {
   std::vector<GeneralizedPosition> out;
   out.reserve(X_RE.size());

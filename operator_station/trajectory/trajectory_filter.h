@@ -58,7 +58,7 @@ std::vector<std::size_t> filter(const std::vector<GeneralizedPosition>& samples,
 /// Samples of wrist poses X_RE_i as generalized positions in frame R (see header comment).
 std::vector<GeneralizedPosition> to_generalized(const std::vector<geometry::Pose>& X_RE);
 
-/// Rotation vector (axis * angle) of a rotation matrix, angle in [0, pi].
-geometry::Vector3 rotation_vector(const geometry::Matrix3& R);
+/// Rotation vector (axis * angle) of a rotation matrix, angle in [0, pi] (common/geometry).
+using geometry::rotation_vector;
 
 }  // namespace teleprog::trajectory

@@ -41,9 +41,9 @@ std::array<double, 6> to_array(const geometry::Vector6& v) {
   return {v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
-Vector3 rotation_vector(const Vector3& rpy) {
-  const Eigen::AngleAxisd aa(geometry::rpy_to_matrix(rpy));
-  return aa.axis() * aa.angle();
+// Move/Pivot rotations arrive as Paul RPY (App. A.3); the controller takes rotation vectors.
+Vector3 rotation_vector_of_rpy(const Vector3& rpy) {
+  return geometry::rotation_vector(geometry::rpy_to_matrix(rpy));
 }
 
 std::string join(const std::vector<lang::Diagnostic>& diagnostics) {
@@ -253,7 +253,7 @@ std::optional<control::Primitive> Interpreter::primitive_for(const lang::Command
       p.kind = control::PrimitiveKind::kMove;
       // T6 turns about its own origin; the axes are the task frame's.
       p.X_WT.translation() = obs.X_WE.translation();
-      p.displacement_T << d.head<3>(), rotation_vector(d.tail<3>());
+      p.displacement_T << d.head<3>(), rotation_vector_of_rpy(d.tail<3>());
       break;
     }
     case Op::kSlide: {
@@ -274,7 +274,7 @@ std::optional<control::Primitive> Interpreter::primitive_for(const lang::Command
       }
       p.kind = control::PrimitiveKind::kPivot;
       p.pivot_dim_m = resolve(c.args.at(2).scalars.at(0));
-      p.displacement_T << Vector3::Zero(), rotation_vector(*o);
+      p.displacement_T << Vector3::Zero(), rotation_vector_of_rpy(*o);
       break;
     }
     case Op::kGrasp:

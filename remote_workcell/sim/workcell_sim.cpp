@@ -48,11 +48,6 @@ btQuaternion bt_quat(const Matrix3& R) {
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
 }
 
-Vector3 rotvec(const Matrix3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
 // Contacts use the smaller friction of the two bodies (Bullet's default is the product).
 bool min_friction_callback(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
                            const btCollisionObjectWrapper* b, int, int) {
@@ -497,7 +492,7 @@ struct WorkcellSim::Impl {
     const Matrix3 R = X_WSf.linear();
     const Vector3 p_Sf = X_WSf.translation(), p_St = X_WSt.translation();
     const Vector3 dp = R.transpose() * (p_St - p_Sf);
-    const Vector3 dth = rotvec(R.transpose() * X_WSt.linear());
+    const Vector3 dth = geometry::rotation_vector(R.transpose() * X_WSt.linear());
     const Vector6 twist = flange_twist_W();
     const Vector3 w6 = twist.tail<3>();
     const Vector3 v_Sf = twist.head<3>() + w6.cross(p_Sf - X_WE().translation());

@@ -101,3 +101,16 @@ TEST(Pose, DistancesBetweenPoses) {
 
 }  // namespace
 }  // namespace teleprog::geometry
+
+namespace teleprog::geometry {
+namespace {
+
+TEST(RotationVector, IsAxisTimesAngleAndZeroForTheIdentity) {
+  EXPECT_TRUE(rotation_vector(Matrix3::Identity()).isZero(0.0));
+  const Vector3 w(0.1, -0.2, 0.3);
+  const Matrix3 R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  EXPECT_TRUE(rotation_vector(R).isApprox(w, 1e-12));
+}
+
+}  // namespace
+}  // namespace teleprog::geometry
