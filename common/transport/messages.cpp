@@ -1,5 +1,7 @@
 #include "common/transport/messages.h"
 
+#include "common/transport/command_codec.h"
+
 #include <type_traits>
 
 namespace teleprog::transport {
@@ -10,18 +12,6 @@ namespace {
 std::size_t string_size(const std::string& s) { return 4 + s.size() + 1 + 3; }
 std::size_t header_size(const Header& h) { return string_size(h.source) + 8 + 8 + 4; }
 constexpr std::size_t kPoseSize = 7 * 8;
-
-std::size_t arg_size(const CommandArg& arg) {
-  std::size_t size = 1 + 3 + 4 + string_size(arg.text) + string_size(arg.frame);
-  for (const auto& scalar : arg.scalars) size += 8 + string_size(scalar.symbol);
-  return size;
-}
-
-std::size_t command_size(const WireCommand& command) {
-  std::size_t size = 8 + string_size(command.op) + 4 + 4 + 4 * command.groups.size();
-  for (const auto& arg : command.args) size += arg_size(arg);
-  return size;
-}
 
 }  // namespace
 
@@ -77,8 +67,7 @@ std::size_t estimate_wire_size(const Message& message) {
         using T = std::decay_t<decltype(m)>;
         std::size_t size = header_size(m.header);
         if constexpr (std::is_same_v<T, CommandStream>) {
-          size += 8 + 8 + 2 + 6 + 4;
-          for (const auto& command : m.commands) size += command_size(command);
+          size += 4 + pack_stream_body(m).size();  // sequence<octet>: length + bytes
         } else if constexpr (std::is_same_v<T, CommandStatus>) {
           size += 8 + 8 + 4 + 4 + 8 + string_size(m.termination) + string_size(m.reason) +
                   kPoseSize + 6 * 8 + 8;

@@ -18,6 +18,8 @@ inline constexpr std::size_t kMaxArgsPerCommand = 12;
 inline constexpr std::size_t kMaxGroupsPerCommand = 6;
 inline constexpr std::size_t kMaxCommandsPerMessage = 128;
 inline constexpr std::size_t kMaxObjectsPerUpdate = 64;
+/// Bound of CommandStream.body, the packed commands (common/transport/command_codec.h).
+inline constexpr std::size_t kMaxStreamBodyBytes = 32768;
 
 /// Every message starts with this. `seq` counts messages per (source, topic) from 1.
 struct Header {

@@ -1,5 +1,7 @@
 #include "idl/dds/convert.h"
 
+#include "common/transport/command_codec.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -7,10 +9,7 @@ namespace teleprog::dds {
 namespace {
 
 // Bounds of idl/teleprog.idl (fastddsgen 2.3 does not enforce them).
-constexpr std::size_t kMaxScalars = transport::kMaxScalarsPerArg;
-constexpr std::size_t kMaxArgs = transport::kMaxArgsPerCommand;
-constexpr std::size_t kMaxGroups = transport::kMaxGroupsPerCommand;
-constexpr std::size_t kMaxCommands = transport::kMaxCommandsPerMessage;
+constexpr std::size_t kMaxBodyBytes = transport::kMaxStreamBodyBytes;
 constexpr std::size_t kMaxObjects = transport::kMaxObjectsPerUpdate;
 
 void check_bound(std::size_t size, std::size_t bound, const char* field) {
@@ -37,49 +36,6 @@ msg::Pose to_idl(const transport::PoseValue& p) {
 }
 transport::PoseValue from_idl(const msg::Pose& p) { return {p.p_m(), p.q_wxyz()}; }
 
-msg::Command to_idl(const transport::WireCommand& c) {
-  msg::Command out;
-  out.seq(c.seq);
-  out.op(c.op);
-  for (const auto& arg : c.args) {
-    msg::CommandArg a;
-    a.kind(static_cast<uint8_t>(arg.kind));
-    for (const auto& s : arg.scalars) {
-      msg::Scalar scalar;
-      scalar.coef(s.coef);
-      scalar.symbol(s.symbol);
-      a.scalars().push_back(scalar);
-    }
-    a.text(arg.text);
-    a.frame(arg.frame);
-    out.args().push_back(a);
-  }
-  out.groups(c.groups);
-  return out;
-}
-
-transport::WireCommand from_idl(const msg::Command& c) {
-  check_bound(c.args().size(), kMaxArgs, "Command.args");
-  check_bound(c.groups().size(), kMaxGroups, "Command.groups");
-  transport::WireCommand out;
-  out.seq = c.seq();
-  out.op = c.op();
-  for (const auto& a : c.args()) {
-    check_bound(a.scalars().size(), kMaxScalars, "CommandArg.scalars");
-    if (a.kind() > static_cast<uint8_t>(transport::CommandArg::Kind::kList)) {
-      throw std::invalid_argument("CommandArg.kind: unknown kind " + std::to_string(a.kind()));
-    }
-    transport::CommandArg arg;
-    arg.kind = static_cast<transport::CommandArg::Kind>(a.kind());
-    for (const auto& s : a.scalars()) arg.scalars.push_back({s.coef(), s.symbol()});
-    arg.text = a.text();
-    arg.frame = a.frame();
-    out.args.push_back(std::move(arg));
-  }
-  out.groups = c.groups();
-  return out;
-}
-
 template <typename E>
 E checked_enum(uint8_t value, uint8_t max, const char* field) {
   if (value > max) {
@@ -93,23 +49,17 @@ E checked_enum(uint8_t value, uint8_t max, const char* field) {
 msg::CommandStream to_idl(const transport::CommandStream& m) {
   msg::CommandStream out;
   out.header(to_idl(m.header));
-  out.stream_id(m.stream_id);
-  out.first_seq(m.first_seq);
-  out.closes_stream(m.closes_stream);
-  out.retransmission(m.retransmission);
-  for (const auto& c : m.commands) out.commands().push_back(to_idl(c));
+  out.body(transport::pack_stream_body(m));
+  check_bound(out.body().size(), kMaxBodyBytes, "CommandStream.body");
   return out;
 }
 
 transport::CommandStream from_idl(const msg::CommandStream& m) {
-  check_bound(m.commands().size(), kMaxCommands, "CommandStream.commands");
-  transport::CommandStream out;
+  check_bound(m.body().size(), kMaxBodyBytes, "CommandStream.body");
+  auto unpacked = transport::unpack_stream_body(m.body());
+  if (!unpacked.stream) throw std::invalid_argument("CommandStream.body: " + unpacked.error);
+  transport::CommandStream out = std::move(*unpacked.stream);
   out.header = from_idl(m.header());
-  out.stream_id = m.stream_id();
-  out.first_seq = m.first_seq();
-  out.closes_stream = m.closes_stream();
-  out.retransmission = m.retransmission();
-  for (const auto& c : m.commands()) out.commands.push_back(from_idl(c));
   return out;
 }
 

@@ -61,8 +61,13 @@ struct TypedChannel final : Channel, fdds::DataReaderListener {
 
   bool write(const Message& message) override {
     if (writer == nullptr) return false;
-    Idl sample = to_idl(std::get<T>(message));
-    return writer->write(&sample);
+    try {
+      Idl sample = to_idl(std::get<T>(message));
+      return writer->write(&sample);
+    } catch (const std::invalid_argument& e) {
+      log::error("not sent: {}", e.what());
+      return false;
+    }
   }
 
   void on_data_available(fdds::DataReader* r) override {

@@ -4,9 +4,10 @@
 // conventional bilateral alternative), and whether the streams fit an 80 bit/s acoustic modem
 // (the low end of the 80-5400 bit/s range, configs/links/acoustic_1mile.yaml).
 //
-// Sizes are transport::estimate_wire_size (CDR with worst-case padding; the exact CDR size is
-// slightly below). A setpoint message is sized by the same rules: 4 bytes encapsulation, the
-// header (source "station": 4 + 7 + 1 + 3, seq 8, sent_s 8, 4 padding) and six doubles.
+// Sizes are transport::estimate_wire_size: CDR with worst-case padding of the header, and the
+// commands as the packed body of common/transport/command_codec.h (exact). A setpoint message is
+// sized by the same rules: 4 bytes encapsulation, the header (source "station": 4 + 7 + 1 + 3,
+// seq 8, sent_s 8, 4 padding) and six doubles. Neither counts the link's per-message framing.
 //
 // Usage: cmdgen_uplink_bench [--streams]   (--streams also prints every stream's text)
 

@@ -1,6 +1,8 @@
 #include "idl/dds/convert.h"
 #include "idl/dds/dds_endpoint.h"
 
+#include "common/transport/command_codec.h"
+
 #include <gtest/gtest.h>
 
 namespace teleprog::dds {
@@ -93,12 +95,20 @@ TEST(Convert, EveryOtherMessageRoundTrips) {
 
 TEST(Convert, OversizedSequencesAndUnknownEnumsAreRejectedNamingTheField) {
   auto big = to_idl(sample_stream());
-  big.commands().resize(129);
+  big.body().resize(transport::kMaxStreamBodyBytes + 1);
   try {
     from_idl(big);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "CommandStream.commands: 129 elements exceed the IDL bound of 128");
+    EXPECT_STREQ(e.what(), "CommandStream.body: 32769 elements exceed the IDL bound of 32768");
+  }
+  auto cut = to_idl(sample_stream());
+  cut.body().pop_back();
+  try {
+    from_idl(cut);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("CommandStream.body: byte ", 0), 0u) << e.what();
   }
   auto status = to_idl(transport::CommandStatus{});
   status.state(9);
@@ -113,12 +123,14 @@ TEST(Convert, OversizedSequencesAndUnknownEnumsAreRejectedNamingTheField) {
 TEST(SerializedSize, IsTheExactCdrSizeAndTheEstimateBoundsIt) {
   const transport::Message m{sample_stream()};
   const std::size_t exact = serialized_size(m);
-  EXPECT_GT(exact, 60u);
+  EXPECT_GT(exact, 40u);
   EXPECT_GE(transport::estimate_wire_size(m), exact);
-  // Adding one more command grows the size by at least its op string and seq.
+  // One more command grows the CDR size by exactly its packed bytes (the body is octets).
   auto s = sample_stream();
   s.commands.push_back(s.commands[0]);
-  EXPECT_GE(serialized_size(transport::Message{s}), exact + 8 + 4 + 10);
+  s.commands.back().seq = s.commands[0].seq + 1;
+  EXPECT_EQ(serialized_size(transport::Message{s}),
+            exact + transport::pack_stream_body(s).size() - transport::pack_stream_body(sample_stream()).size());
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // stay symbolic, and malformed wire commands are rejected with a reason, never a crash.
 #include "common/lang/wire.h"
 
+#include "common/transport/command_codec.h"
+
 #include "common/lang/parser.h"
 #include "common/lang/printer.h"
 #include "tests/lang/lang_test_util.h"
@@ -9,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace teleprog::lang {
@@ -118,6 +121,28 @@ TEST(Wire, RoundTripsStreamsOfTheExamplePrograms) {
     ASSERT_TRUE(back.ok()) << back.error;
     EXPECT_TRUE(equivalent(s, *back.value));
   }
+}
+
+TEST(Wire, ExampleProgramsSurviveThePackedEncodingOfTheIdlUnchanged) {
+  const auto r = parse(testing::read_source_file("docs/examples/approach_and_insert.tp"));
+  ASSERT_TRUE(r.ok());
+  for (const auto& s : r.program.streams) {
+    const auto unpacked = transport::unpack_stream_body(transport::pack_stream_body(to_wire(s)));
+    ASSERT_TRUE(unpacked.stream) << unpacked.error;
+    const auto back = from_wire(*unpacked.stream);
+    ASSERT_TRUE(back.ok()) << back.error;
+    EXPECT_TRUE(equivalent(s, *back.value));
+  }
+}
+
+TEST(Wire, EveryConstructNameAndSymbolicForceIsAOneByteWordOfThePackedEncoding) {
+  const auto& words = transport::codec_dictionary();
+  auto known = [&](const std::string& w) { return std::find(words.begin(), words.end(), w) != words.end(); };
+  for (int i = 0; i < kOpCount; ++i) EXPECT_TRUE(known(op_name(static_cast<Op>(i)))) << op_name(static_cast<Op>(i));
+  for (const char* w : {"F_slide", "F_push", "F_contact", "F_stick", "KB", "WST", "vertex", "edge", "face"}) {
+    EXPECT_TRUE(known(w)) << w;
+  }
+  EXPECT_LT(words.size(), 127u) << "dictionary codes must stay one varint byte";
 }
 
 TEST(WireErrors, RejectsAnUnknownOp) {

@@ -18,8 +18,13 @@ TEST(Messages, SizeEstimateGrowsWithContent) {
   CommandStream small;
   CommandStream big;
   big.commands.resize(10);
-  for (auto& c : big.commands) c.op = "Slide";
-  EXPECT_GT(estimate_wire_size(Message{big}), estimate_wire_size(Message{small}) + 10 * 8);
+  for (std::size_t i = 0; i < big.commands.size(); ++i) {
+    big.commands[i].seq = i;  // consecutive from first_seq 0: no per-command seq is sent
+    big.commands[i].op = "Slide";  // one byte of op and one of counts each
+  }
+  EXPECT_EQ(estimate_wire_size(Message{big}), estimate_wire_size(Message{small}) + 10 * 2);
+  big.commands[0].op = "a word outside the dictionary";
+  EXPECT_EQ(estimate_wire_size(Message{big}), estimate_wire_size(Message{small}) + 10 * 2 + 1 + 29);  // a two-byte length code for the one-byte word, and the literal
 }
 
 TEST(Messages, HeaderIsReachableForEveryAlternative) {

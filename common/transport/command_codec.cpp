@@ -1,0 +1,317 @@
+#include "common/transport/command_codec.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace teleprog::transport {
+namespace {
+
+// Order is part of the encoding: append only.
+const std::vector<std::string> kDictionary = {
+    // Appendix B constructs and the extensions of docs/command_language.md.
+    "LabelVector", "LabelNormal", "LabelContactPt", "TrackContactPt", "CreateFrame", "AssignFrame",
+    "AssignMode", "Force", "Velocity", "Time", "GuardPosition", "GuardForce", "GuardAcceleration",
+    "Move", "Slide", "Pivot", "Grasp", "Release", "Contact", "FreeSpace", "Tolerance", "Insert",
+    // Symbolic forces (App. B.5), predefined frames, feature types, the link check.
+    "F_slide", "F_push", "F_contact", "F_stick", "KB", "WST", "vertex", "edge", "face", "Ping",
+    // Labels the command generator names (v1.., cp1.., tf1..): the first few of each.
+    "v1", "v2", "v3", "v4", "v5", "v6", "v7", "v8", "v9", "tf1", "tf2", "tf3", "tf4", "tf5",
+    "cp1", "cp2", "cp3", "n1", "n2", "n3"};
+
+constexpr std::uint64_t kSelectionCodes = 126;  // P/F lists of 1..6 entries: 2 + 4 + ... + 64
+std::uint64_t first_selection_code() { return kDictionary.size() + 1; }
+std::uint64_t first_literal_code() { return first_selection_code() + kSelectionCodes; }
+
+constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14};
+constexpr std::uint64_t kRawNumber = 15;
+
+// ---- writing ----
+
+class Writer {
+ public:
+  void byte(std::uint8_t b) { out_.push_back(b); }
+  void varint(std::uint64_t v) {
+    while (v >= 0x80) {
+      out_.push_back(static_cast<std::uint8_t>(v | 0x80));
+      v >>= 7;
+    }
+    out_.push_back(static_cast<std::uint8_t>(v));
+  }
+  void number(double v) {
+    // The first decimal exponent at which m / 10^e reproduces v bit for bit; -0 and
+    // non-finite values go raw.
+    if (std::isfinite(v) && !(v == 0.0 && std::signbit(v))) {
+      for (std::uint64_t e = 0; e < kRawNumber; ++e) {
+        const double scaled = v * kPow10[e];
+        if (std::fabs(scaled) >= 9.0e15) break;
+        const double m = std::round(scaled);
+        if (m / kPow10[e] != v) continue;
+        const auto mi = static_cast<std::int64_t>(m);
+        const std::uint64_t zigzag =
+            (static_cast<std::uint64_t>(mi) << 1) ^ static_cast<std::uint64_t>(mi >> 63);
+        varint(zigzag << 4 | e);
+        return;
+      }
+    }
+    varint(kRawNumber);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int i = 0; i < 8; ++i) byte(static_cast<std::uint8_t>(bits >> (8 * i)));
+  }
+  void string(const std::string& s) {
+    if (s.empty()) return varint(0);
+    for (std::size_t i = 0; i < kDictionary.size(); ++i) {
+      if (kDictionary[i] == s) return varint(i + 1);
+    }
+    if (const auto code = selection_code(s)) return varint(*code);
+    varint(first_literal_code() + s.size());
+    out_.insert(out_.end(), s.begin(), s.end());
+  }
+  std::vector<std::uint8_t> take() { return std::move(out_); }
+
+ private:
+  // "P,F,F" -> a code for (n = 3, mask = 0b110); nullopt for anything else.
+  static std::optional<std::uint64_t> selection_code(const std::string& s) {
+    if (s.size() % 2 == 0 || s.size() > 11) return std::nullopt;
+    const std::size_t n = (s.size() + 1) / 2;
+    std::uint64_t mask = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const char c = s[2 * i];
+      if (c != 'P' && c != 'F') return std::nullopt;
+      if (i + 1 < n && s[2 * i + 1] != ',') return std::nullopt;
+      if (c == 'F') mask |= std::uint64_t{1} << i;
+    }
+    return first_selection_code() + (std::uint64_t{1} << n) - 2 + mask;
+  }
+
+  std::vector<std::uint8_t> out_;
+};
+
+void write_count_nibble(std::uint64_t count, std::uint8_t& nibble, std::vector<std::uint64_t>& extra) {
+  if (count < 15) {
+    nibble = static_cast<std::uint8_t>(count);
+  } else {
+    nibble = 15;
+    extra.push_back(count);
+  }
+}
+
+void write_command(Writer& w, const WireCommand& c, bool explicit_seq) {
+  if (explicit_seq) w.varint(c.seq);
+  w.string(c.op);
+  std::uint8_t args = 0, groups = 0;
+  std::vector<std::uint64_t> extra;
+  write_count_nibble(c.args.size(), args, extra);
+  write_count_nibble(c.groups.size(), groups, extra);
+  w.byte(static_cast<std::uint8_t>(args | groups << 4));
+  for (const auto e : extra) w.varint(e);
+  for (const auto g : c.groups) w.varint(g);
+  for (const auto& a : c.args) {
+    bool symbols = false;
+    for (const auto& s : a.scalars) symbols = symbols || !s.symbol.empty();
+    const bool strings = !a.text.empty() || !a.frame.empty();
+    const std::size_t n = a.scalars.size();
+    std::uint8_t head = static_cast<std::uint8_t>(static_cast<std::uint8_t>(a.kind) & 0x7);
+    head |= static_cast<std::uint8_t>((n < 7 ? n : 7) << 3);
+    if (symbols) head |= 0x40;
+    if (strings) head |= 0x80;
+    w.byte(head);
+    if (n >= 7) w.varint(n);
+    for (const auto& s : a.scalars) {
+      w.number(s.coef);
+      if (symbols) w.string(s.symbol);
+    }
+    if (strings) {
+      w.string(a.text);
+      w.string(a.frame);
+    }
+  }
+}
+
+// ---- reading ----
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<std::uint8_t>& bytes) : in_(bytes) {}
+
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+  bool at_end() const { return pos_ == in_.size(); }
+  std::size_t pos() const { return pos_; }
+
+  bool fail(const std::string& what) {
+    if (error_.empty()) error_ = "byte " + std::to_string(pos_) + ": " + what;
+    return false;
+  }
+  bool byte(std::uint8_t& b, const char* what) {
+    if (pos_ >= in_.size()) return fail(std::string("truncated ") + what);
+    b = in_[pos_++];
+    return true;
+  }
+  bool varint(std::uint64_t& v, const char* what) {
+    v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      std::uint8_t b = 0;
+      if (!byte(b, what)) return false;
+      v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+      if ((b & 0x80) == 0) return true;
+    }
+    return fail(std::string("over-long varint in ") + what);
+  }
+  bool number(double& v) {
+    std::uint64_t code = 0;
+    if (!varint(code, "number")) return false;
+    const std::uint64_t e = code & 0xf;
+    if (e == kRawNumber) {
+      if (code != kRawNumber) return fail("malformed raw number tag");
+      std::uint64_t bits = 0;
+      for (int i = 0; i < 8; ++i) {
+        std::uint8_t b = 0;
+        if (!byte(b, "number")) return false;
+        bits |= static_cast<std::uint64_t>(b) << (8 * i);
+      }
+      std::memcpy(&v, &bits, sizeof v);
+      return true;
+    }
+    const std::uint64_t zigzag = code >> 4;
+    const auto m = static_cast<std::int64_t>(zigzag >> 1) ^ -static_cast<std::int64_t>(zigzag & 1);
+    v = static_cast<double>(m) / kPow10[e];
+    return true;
+  }
+  bool string(std::string& s) {
+    std::uint64_t v = 0;
+    if (!varint(v, "string")) return false;
+    s.clear();
+    if (v == 0) return true;
+    if (v <= kDictionary.size()) {
+      s = kDictionary[v - 1];
+      return true;
+    }
+    if (v < first_literal_code()) {
+      std::uint64_t code = v - first_selection_code() + 2;  // = 2^n + mask, 2 <= code < 128
+      std::size_t n = 0;
+      while ((std::uint64_t{2} << n) <= code) ++n;  // n = floor(log2(code))
+      const std::uint64_t mask = code - (std::uint64_t{1} << n);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0) s += ',';
+        s += (mask >> i & 1) ? 'F' : 'P';
+      }
+      return true;
+    }
+    const std::uint64_t length = v - first_literal_code();
+    if (length > in_.size() - pos_) return fail("string of " + std::to_string(length) +
+                                                " bytes runs past the end");
+    s.assign(reinterpret_cast<const char*>(in_.data() + pos_), length);
+    pos_ += length;
+    return true;
+  }
+  bool count(std::uint8_t nibble, std::uint64_t& n, std::uint64_t bound, const char* what) {
+    n = nibble;
+    if (nibble == 15 && !varint(n, what)) return false;
+    if (n > bound) {
+      return fail(std::to_string(n) + " " + what + " exceed the IDL bound of " + std::to_string(bound));
+    }
+    return true;
+  }
+
+ private:
+  const std::vector<std::uint8_t>& in_;
+  std::size_t pos_ = 0;
+  std::string error_;
+};
+
+bool read_arg(Reader& r, CommandArg& a) {
+  std::uint8_t head = 0;
+  if (!r.byte(head, "argument")) return false;
+  const std::uint8_t kind = head & 0x7;
+  if (kind > static_cast<std::uint8_t>(CommandArg::Kind::kList)) {
+    return r.fail("unknown argument kind " + std::to_string(kind));
+  }
+  a.kind = static_cast<CommandArg::Kind>(kind);
+  std::uint64_t n = 0;
+  if (!r.count(static_cast<std::uint8_t>((head >> 3 & 0x7) == 7 ? 15 : head >> 3 & 0x7), n,
+               kMaxScalarsPerArg, "scalars")) {
+    return false;
+  }
+  a.scalars.resize(n);
+  for (auto& s : a.scalars) {
+    if (!r.number(s.coef)) return false;
+    if ((head & 0x40) && !r.string(s.symbol)) return false;
+  }
+  if (head & 0x80) return r.string(a.text) && r.string(a.frame);
+  return true;
+}
+
+bool read_command(Reader& r, WireCommand& c, bool explicit_seq) {
+  if (explicit_seq && !r.varint(c.seq, "command seq")) return false;
+  if (!r.string(c.op)) return false;
+  std::uint8_t counts = 0;
+  if (!r.byte(counts, "command counts")) return false;
+  std::uint64_t args = 0, groups = 0;
+  if (!r.count(counts & 0xf, args, kMaxArgsPerCommand, "arguments")) return false;
+  if (!r.count(counts >> 4, groups, kMaxGroupsPerCommand, "groups")) return false;
+  c.groups.resize(groups);
+  for (auto& g : c.groups) {
+    std::uint64_t v = 0;
+    if (!r.varint(v, "group size")) return false;
+    if (v > kMaxArgsPerCommand) return r.fail("group of " + std::to_string(v) + " arguments");
+    g = static_cast<std::uint32_t>(v);
+  }
+  c.args.resize(args);
+  for (auto& a : c.args) {
+    if (!read_arg(r, a)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> pack_stream_body(const CommandStream& stream) {
+  bool consecutive = true;
+  for (std::size_t i = 0; i < stream.commands.size(); ++i) {
+    consecutive = consecutive && stream.commands[i].seq == stream.first_seq + i;
+  }
+  Writer w;
+  w.varint(stream.stream_id);
+  w.varint(stream.first_seq);
+  w.byte(static_cast<std::uint8_t>((stream.closes_stream ? 1 : 0) | (stream.retransmission ? 2 : 0) |
+                                   (consecutive ? 0 : 4)));
+  w.varint(stream.commands.size());
+  for (const auto& c : stream.commands) write_command(w, c, !consecutive);
+  return w.take();
+}
+
+UnpackedStream unpack_stream_body(const std::vector<std::uint8_t>& bytes) {
+  UnpackedStream out;
+  Reader r(bytes);
+  CommandStream s;
+  std::uint8_t flags = 0;
+  std::uint64_t count = 0;
+  if (r.varint(s.stream_id, "stream id") && r.varint(s.first_seq, "first seq") &&
+      r.byte(flags, "flags") && r.count(15, count, kMaxCommandsPerMessage, "commands")) {
+    if (flags > 7) r.fail("unknown flags " + std::to_string(flags));
+    s.closes_stream = flags & 1;
+    s.retransmission = flags & 2;
+    const bool explicit_seq = flags & 4;
+    s.commands.resize(r.failed() ? 0 : count);
+    for (std::size_t i = 0; i < s.commands.size(); ++i) {
+      s.commands[i].seq = s.first_seq + i;
+      if (!read_command(r, s.commands[i], explicit_seq)) break;
+    }
+    if (!r.failed() && !r.at_end()) {
+      r.fail(std::to_string(bytes.size() - r.pos()) + " trailing bytes after the last command");
+    }
+  }
+  if (r.failed()) {
+    out.error = r.error();
+  } else {
+    out.stream = std::move(s);
+  }
+  return out;
+}
+
+const std::vector<std::string>& codec_dictionary() { return kDictionary; }
+
+}  // namespace teleprog::transport
