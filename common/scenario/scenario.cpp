@@ -3,11 +3,11 @@
 #include "common/robot/kinematics.h"
 #include "common/robot/limits.h"
 
+#include "common/geometry/mesh_file.h"
 #include "common/geometry/rpy.h"
 
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace teleprog::scenario {
@@ -47,39 +47,17 @@ std::vector<std::vector<int>> parse_faces(const config::Node& faces, std::size_t
   return loops;
 }
 
-// Minimal Wavefront reader: "v x y z" and "f a b c ..." (1-based, "a/b/c" forms, negatives).
-void read_obj(const config::Node& at, const std::string& path, double scale, Shape& shape) {
-  std::ifstream in(path);
-  if (!in) at.fail("cannot read mesh file '" + path + "'");
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "v") {
-      Vector3 v;
-      if (!(ls >> v.x() >> v.y() >> v.z()) || !v.allFinite()) {
-        at.fail(path + ":" + std::to_string(line_no) + ": bad vertex line '" + line + "'");
-      }
-      shape.vertices_m.push_back(scale * v);
-    } else if (tag == "f") {
-      std::vector<int> loop;
-      std::string token;
-      while (ls >> token) {
-        const int raw = std::atoi(token.substr(0, token.find('/')).c_str());
-        const int index = raw < 0 ? static_cast<int>(shape.vertices_m.size()) + raw : raw - 1;
-        if (raw == 0 || index < 0 || index >= static_cast<int>(shape.vertices_m.size())) {
-          at.fail(path + ":" + std::to_string(line_no) + ": face index '" + token +
-                  "' out of range");
-        }
-        loop.push_back(index);
-      }
-      if (loop.size() < 3) at.fail(path + ":" + std::to_string(line_no) + ": face with < 3 vertices");
-      shape.faces.push_back(loop);
-    }
+// The mesh file (OBJ or STL, common/geometry/mesh_file.h: the same reader as the station's) into
+// the shape's vertices and faces. Errors are located at the `file` node.
+void read_mesh(const config::Node& at, const std::string& path, double scale, Shape& shape) {
+  geometry::MeshData mesh;
+  try {
+    mesh = geometry::read_mesh_file(path, scale);
+  } catch (const geometry::MeshFileError& e) {
+    at.fail(e.what());
   }
+  shape.vertices_m = std::move(mesh.vertices_m);
+  shape.faces = std::move(mesh.faces);
   if (shape.vertices_m.size() < 4) at.fail("mesh file '" + path + "' has fewer than 4 vertices");
 }
 
@@ -190,19 +168,18 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
     shape.type = ShapeType::kMesh;
     shape.convex = node.optional<bool>("convex", false);
     if (node.has("file") == node.has("vertices_m")) {
-      node.fail("a mesh needs either 'file' (OBJ) or 'vertices_m' with 'faces'");
+      node.fail("a mesh needs either 'file' (OBJ or STL) or 'vertices_m' with 'faces'");
     }
     if (node.has("file")) {
       const std::string file = node.required<std::string>("file");
       shape.scale = node.optional<double>("scale", 1.0);
       if (shape.scale <= 0) node["scale"].fail("scale must be positive");
-      const auto dot = file.rfind('.');
-      const std::string ext = dot == std::string::npos ? "" : file.substr(dot);
-      if (ext != ".obj" && ext != ".OBJ") {
-        node["file"].fail("unsupported mesh format '" + ext + "' (only Wavefront .obj)");
+      if (!geometry::mesh_format_from_path(file)) {
+        node["file"].fail("unsupported mesh format '" + geometry::mesh_file_extension(file) +
+                          "' (expected Wavefront .obj or STL .stl)");
       }
       shape.mesh_file = join(base_dir, file);
-      read_obj(node["file"], shape.mesh_file, shape.scale, shape);
+      read_mesh(node["file"], shape.mesh_file, shape.scale, shape);
     } else {
       shape.vertices_m = parse_points(node["vertices_m"]);
       if (shape.vertices_m.size() < 4) node["vertices_m"].fail("a mesh needs at least 4 vertices");

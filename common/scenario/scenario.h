@@ -39,7 +39,8 @@ enum class ShapeType { kBox, kConvex, kMesh };
 
 /// One shape as the file gives it, in the object frame O. For kBox: size_m (full side lengths,
 /// centred on the shape frame). For kConvex: vertices_m (the hull of the points). For kMesh:
-/// vertices_m and faces (from the inline lists or read from the .obj file, scaled), convex flag.
+/// vertices_m and faces (from the inline lists or read from the .obj / .stl file, scaled; STL
+/// corners welded into shared vertices, one triangle per facet), convex flag.
 /// X_OS is the shape's `pose` inside the object (identity when absent); vertices are NOT
 /// pre-transformed by it.
 struct Shape {
@@ -47,7 +48,7 @@ struct Shape {
   geometry::Vector3 size_m = geometry::Vector3::Zero();
   std::vector<geometry::Vector3> vertices_m;
   std::vector<std::vector<int>> faces;
-  std::string mesh_file;  ///< resolved path of the .obj ("" when inline or not a mesh)
+  std::string mesh_file;  ///< resolved path of the .obj or .stl ("" when inline or not a mesh)
   double scale = 1.0;
   bool convex = false;    ///< true for box and convex; the mesh's `convex` flag otherwise
   geometry::Pose X_OS = geometry::Pose::Identity();
@@ -202,7 +203,8 @@ struct Scenario {
 
 /// Loads a scenario file. @throws config::Error "FILE:LINE:COL: FIELD: MESSAGE" for any missing,
 /// unknown or invalid field (unknown shape type, non-positive size, NaN, duplicate names, an
-/// offset or `absent` naming no modelled object, ...).
+/// offset or `absent` naming no modelled object, a mesh file that is not .obj/.stl or cannot be
+/// read: "...shape.file: part.stl:12: expected 'endloop', found 'vertex'", ...).
 Scenario load_scenario(const std::string& path);
 /// The same from parsed YAML; `base_dir` resolves relative paths.
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir);

@@ -1,8 +1,9 @@
 #include "operator_station/world/polyhedron.h"
 
+#include "common/geometry/mesh_file.h"
+
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -555,67 +556,41 @@ Polyhedron Polyhedron::transformed(const Pose& X_AO) const {
   return P;
 }
 
-Polyhedron Polyhedron::load_obj(const std::string& path, double scale, const BuildOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw PolyhedronError(path + ": cannot open the OBJ file");
-  if (!std::isfinite(scale) || scale <= 0) {
-    throw PolyhedronError(path + ": scale must be positive and finite");
-  }
-  std::vector<Vector3> vertices;
-  std::vector<std::vector<int>> loops;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    std::istringstream ls(line);
-    std::string tag;
-    if (!(ls >> tag) || tag[0] == '#') continue;
-    if (tag == "v") {
-      double x, y, z;
-      if (!(ls >> x >> y >> z)) throw PolyhedronError(where + "expected 'v x y z'");
-      const Vector3 p(x * scale, y * scale, z * scale);
-      if (!p.allFinite()) throw PolyhedronError(where + "vertex coordinates are not finite");
-      vertices.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> loop;
-      std::string token;
-      while (ls >> token) {
-        const std::string index_text = token.substr(0, token.find('/'));
-        std::size_t used = 0;
-        long idx = 0;
-        try {
-          idx = std::stol(index_text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != index_text.size() || index_text.empty() || idx == 0) {
-          throw PolyhedronError(where + "bad face index '" + token + "'");
-        }
-        const long resolved = idx > 0 ? idx - 1 : static_cast<long>(vertices.size()) + idx;
-        if (resolved < 0 || resolved >= static_cast<long>(vertices.size())) {
-          throw PolyhedronError(where + "face index " + std::to_string(idx) +
-                                " refers to a vertex not defined yet (" +
-                                std::to_string(vertices.size()) + " so far)");
-        }
-        loop.push_back(static_cast<int>(resolved));
-      }
-      if (loop.size() < 3) throw PolyhedronError(where + "a face needs at least 3 vertices");
-      loops.push_back(loop);
-    } else if (tag == "vt" || tag == "vn" || tag == "o" || tag == "g" || tag == "s" ||
-               tag == "usemtl" || tag == "mtllib" || tag == "vp") {
-      continue;
-    } else if (tag == "l" || tag == "p") {
-      throw PolyhedronError(where + "lines and points are not solids ('" + tag + "')");
-    } else {
-      throw PolyhedronError(where + "unknown OBJ statement '" + tag + "'");
-    }
-  }
+namespace {
+Polyhedron from_mesh_file(const std::string& path, const geometry::MeshData& mesh,
+                          const BuildOptions& options) {
   try {
-    return from_mesh(vertices, loops, options);
+    return Polyhedron::from_mesh(mesh.vertices_m, mesh.faces, options);
   } catch (const PolyhedronError& e) {
-    throw PolyhedronError(path + ": " + e.what());
+    // STL has no vertex numbers of its own: say what the numbers in the reason count.
+    const std::string note = mesh.format == geometry::MeshFormat::kStl
+                                 ? " (STL: faces are the facets in file order and vertices the "
+                                   "distinct welded corners in order of first use, both from 0)"
+                                 : "";
+    throw PolyhedronError(path + ": " + e.what() + note);
   }
+}
+}  // namespace
+
+Polyhedron Polyhedron::load_obj(const std::string& path, double scale, const BuildOptions& options) {
+  geometry::MeshData mesh;
+  try {
+    mesh = geometry::read_obj_file(path, scale);
+  } catch (const geometry::MeshFileError& e) {
+    throw PolyhedronError(e.what());
+  }
+  return from_mesh_file(path, mesh, options);
+}
+
+Polyhedron Polyhedron::load_mesh_file(const std::string& path, double scale,
+                                      const BuildOptions& options) {
+  geometry::MeshData mesh;
+  try {
+    mesh = geometry::read_mesh_file(path, scale, options.relative_tolerance);
+  } catch (const geometry::MeshFileError& e) {
+    throw PolyhedronError(e.what());
+  }
+  return from_mesh_file(path, mesh, options);
 }
 
 // ------------------------------------------------------------------------------------------------

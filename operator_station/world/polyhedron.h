@@ -77,8 +77,19 @@ class Polyhedron {
   static Polyhedron from_mesh(const std::vector<Vector3>& vertices_O,
                               const std::vector<std::vector<int>>& loops,
                               const BuildOptions& options = {});
-  /// Reads a Wavefront OBJ file ("v x y z", "f i j k ..." with i, i/t, i/t/n, i//n and negative
-  /// indices) scaled by `scale`, then from_mesh(). Errors name "FILE:LINE: reason".
+  /// Reads a mesh file with the common reader (common/geometry/mesh_file.h: Wavefront .obj, or
+  /// .stl ASCII or binary, by the extension in any case) scaled by `scale`, then from_mesh(), so a
+  /// file goes through the same validation as an inline mesh. STL corners are welded into shared
+  /// vertices within options.relative_tolerance x the bounding-box diagonal; its triangles are
+  /// then merged into polygons like any coplanar neighbours (a 12-triangle box has 6 faces).
+  /// @throws PolyhedronError "FILE:LINE: reason" for a syntax error (ASCII STL, OBJ), "FILE:
+  /// reason" for an unreadable file, an unsupported extension, a binary STL whose size does not
+  /// match its triangle count, or any from_mesh() reason (for STL noting that faces count the
+  /// facets and vertices the welded corners, from 0).
+  static Polyhedron load_mesh_file(const std::string& path, double scale = 1.0,
+                                   const BuildOptions& options = {});
+  /// The same for a file read as Wavefront OBJ whatever its extension ("v x y z", "f i j k ..."
+  /// with i, i/t, i/t/n, i//n and negative indices). @throws PolyhedronError as load_mesh_file.
   static Polyhedron load_obj(const std::string& path, double scale = 1.0,
                              const BuildOptions& options = {});
 

@@ -1,5 +1,6 @@
 #include "operator_station/world/scene.h"
 
+#include "common/geometry/mesh_file.h"
 #include "common/geometry/pose.h"
 
 #include <set>
@@ -42,19 +43,18 @@ ShapeSpec parse_shape(const config::Node& node, const std::string& base_dir) {
       node.check_keys({"type", "file", "scale", "vertices_m", "faces", "convex", "pose"});
       spec.declared_convex = node.optional<bool>("convex", false);
       if (node.has("file") == node.has("vertices_m")) {
-        node.fail("a mesh needs either 'file' (OBJ) or 'vertices_m' with 'faces'");
+        node.fail("a mesh needs either 'file' (OBJ or STL) or 'vertices_m' with 'faces'");
       }
       if (node.has("file")) {
         const std::string file = node.required<std::string>("file");
         const double scale = node.optional<double>("scale", 1.0);
         if (scale <= 0) node["scale"].fail("scale must be positive");
-        const auto dot = file.rfind('.');
-        const std::string ext = dot == std::string::npos ? "" : file.substr(dot);
-        if (ext != ".obj" && ext != ".OBJ") {
-          node["file"].fail("unsupported mesh format '" + ext + "' (only Wavefront .obj)");
+        if (!geometry::mesh_format_from_path(file)) {
+          node["file"].fail("unsupported mesh format '" + geometry::mesh_file_extension(file) +
+                            "' (expected Wavefront .obj or STL .stl)");
         }
         try {
-          spec.shape = Polyhedron::load_obj(join(base_dir, file), scale);
+          spec.shape = Polyhedron::load_mesh_file(join(base_dir, file), scale);
         } catch (const PolyhedronError& e) {
           node["file"].fail(e.what());
         }

@@ -2,9 +2,12 @@
 
 #include "common/config/config.h"
 #include "common/geometry/rpy.h"
+#include "tests/world/stl_files.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace teleprog::scenario {
@@ -161,6 +164,54 @@ TEST(Scenario, NonConvexMeshWithoutPiecesIsAnError) {
 TEST(Scenario, MeshFaceIndexOutOfRangeIsAnError) {
   EXPECT_EQ(error_of("robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, convex: true, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], faces: [[0,2,9]]}\n"),
             "s.yaml:5:101: scene.objects[0].shape.faces[0][2]: vertex index 9 out of range [0, 4)");
+}
+
+std::string mesh_scenario(const std::string& path, const std::string& extra = "") {
+  return "robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, convex: true, file: " +
+         path + extra + "}\n";
+}
+
+TEST(Scenario, StlMeshFilesAsciiAndBinaryAreReadWithWeldedCorners) {
+  const auto cube = test_stl::unit_cube_triangles();
+  const std::string obj = test_stl::write_file("scenario_cube.obj", test_stl::obj_of(cube));
+  const Shape from_obj = parse(mesh_scenario(obj, ", scale: 0.1")).objects[0].shape;
+  for (const std::string& bytes : {test_stl::ascii_stl(cube), test_stl::binary_stl(cube)}) {
+    const std::string stl = test_stl::write_file("scenario_cube.stl", bytes);
+    const Shape shape = parse(mesh_scenario(stl, ", scale: 0.1")).objects[0].shape;
+    EXPECT_EQ(shape.type, ShapeType::kMesh);
+    EXPECT_EQ(shape.mesh_file, stl);
+    EXPECT_EQ(shape.vertices_m.size(), 8u);  // 36 corners welded
+    EXPECT_EQ(shape.faces.size(), 12u);      // one triangle per facet (no B-rep on this side)
+    EXPECT_EQ(shape.faces, from_obj.faces);  // the OBJ lists the vertices in the same first-use order
+    ASSERT_EQ(shape.vertices_m.size(), from_obj.vertices_m.size());
+    for (std::size_t i = 0; i < shape.vertices_m.size(); ++i) {
+      EXPECT_TRUE(shape.vertices_m[i].isApprox(from_obj.vertices_m[i], 1e-12)) << i;
+    }
+    double farthest_m = 0;  // the corner (1, 1, 1) scaled by 0.1
+    for (const auto& v : shape.vertices_in_object()) farthest_m = std::max(farthest_m, v.norm());
+    EXPECT_NEAR(farthest_m, 0.1 * std::sqrt(3.0), 1e-7);
+  }
+}
+
+TEST(Scenario, BadStlMeshFilesAreErrorsAtTheFileFieldNamingTheStlFile) {
+  const std::string full = test_stl::binary_stl(test_stl::unit_cube_triangles());
+  const std::string cut = test_stl::write_file("scenario_cut.stl", full.substr(0, 100));
+  EXPECT_EQ(error_of(mesh_scenario(cut)),
+            "s.yaml:5:47: scene.objects[0].shape.file: " + cut +
+                ": truncated binary STL: the header declares 12 triangles (84 + 50 x 12 = 684 bytes) but "
+                "the file has 100 bytes");
+  const std::string ascii = test_stl::write_file("scenario_bad.stl", "solid x\n  facet normal 0 0 1\n  endfacet\nendsolid\n");
+  EXPECT_EQ(error_of(mesh_scenario(ascii)),
+            "s.yaml:5:47: scene.objects[0].shape.file: " + ascii + ":3: expected 'outer', found 'endfacet'");
+  EXPECT_EQ(error_of(mesh_scenario("part.ply")),
+            "s.yaml:5:47: scene.objects[0].shape.file: unsupported mesh format '.ply' (expected Wavefront .obj or STL .stl)");
+}
+
+TEST(Scenario, ObjMeshFilesAreReadByTheSameReaderAsTheStationsWithTheSameMessages) {
+  const std::string bad = test_stl::write_file("scenario_bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
+  EXPECT_EQ(error_of(mesh_scenario(bad)),
+            "s.yaml:5:47: scene.objects[0].shape.file: " + bad +
+                ":3: face index 9 refers to a vertex not defined yet (2 so far)");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // file, the field and the reason.
 #include "operator_station/world/scene.h"
 #include "operator_station/world/world.h"
+#include "tests/world/stl_files.h"
 
 #include <gtest/gtest.h>
 
@@ -135,8 +136,58 @@ TEST(SceneLoad, PiecesThatDoNotCoverTheShapeAreRejected) {
 TEST(SceneLoad, MissingObjFilesAndOtherFormatsAreRejected) {
   expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: nowhere.obj}\n",
                   "objects[0].shape.file", "cannot open the OBJ file");
-  expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: part.stl}\n",
-                  "objects[0].shape.file", "unsupported mesh format '.stl'");
+  expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: part.ply}\n",
+                  "objects[0].shape.file", "unsupported mesh format '.ply' (expected Wavefront .obj or STL .stl)");
+  expect_rejected("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: nowhere.stl}\n",
+                  "objects[0].shape.file", "cannot open the STL file");
+}
+
+TEST(SceneLoad, AnStlFileNextToTheScenarioLoadsLikeItsObj) {
+  const auto tetra = test_stl::unit_tetrahedron_triangles();
+  test_stl::write_file("scene_tetra_ascii.stl", test_stl::ascii_stl(tetra));
+  test_stl::write_file("scene_tetra_binary.STL", test_stl::binary_stl(tetra));
+  test_stl::write_file("scene_tetra.obj", test_stl::obj_of(tetra));
+  std::vector<Scene> scenes;
+  for (const char* file : {"scene_tetra_ascii.stl", "scene_tetra_binary.STL", "scene_tetra.obj"}) {
+    scenes.push_back(load_text(std::string("scene:\n  objects:\n    - name: t\n      shape: {type: mesh, file: ") +
+                               test_stl::kDir + "/" + file + ", scale: 0.1, convex: true}\n"));
+  }
+  for (const Scene& s : scenes) {
+    const Polyhedron& P = s.objects[0].shape;
+    EXPECT_NEAR(P.volume_m3(), 0.001 / 6, 1e-15);
+    EXPECT_EQ(P.vertices().size(), 4u);
+    EXPECT_EQ(P.edges().size(), 6u);
+    EXPECT_EQ(P.faces().size(), 4u);
+    EXPECT_TRUE(P.is_convex());
+  }
+}
+
+TEST(SceneLoad, ATriangulatedStlBoxHasTheFeaturesOfABox) {
+  test_stl::write_file("scene_cube.stl", test_stl::binary_stl(test_stl::unit_cube_triangles()));
+  const Scene s = load_text(std::string("scene:\n  objects:\n    - name: c\n      shape: {type: mesh, file: ") +
+                            test_stl::kDir + "/scene_cube.stl, scale: 0.05}\n");
+  const Polyhedron& P = s.objects[0].shape;
+  const Polyhedron box = Polyhedron::box(Vector3(0.05, 0.05, 0.05));
+  EXPECT_EQ(P.vertices().size(), box.vertices().size());
+  EXPECT_EQ(P.edges().size(), box.edges().size());
+  EXPECT_EQ(P.faces().size(), box.faces().size());
+  EXPECT_NEAR(P.volume_m3(), box.volume_m3(), 1e-15);
+  EXPECT_EQ(s.objects[0].pieces.size(), 1u);  // convex: its own piece
+}
+
+TEST(SceneLoad, BadStlFilesAreRejectedAtTheFileFieldNamingTheStlLine) {
+  std::string text = test_stl::ascii_stl(test_stl::unit_tetrahedron_triangles());
+  text.replace(text.find("outer loop"), 10, "outer");
+  test_stl::write_file("scene_bad.stl", text);
+  expect_rejected(std::string("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: ") +
+                      test_stl::kDir + "/scene_bad.stl}\n",
+                  "objects[0].shape.file", "scene_bad.stl:4: expected 'loop', found 'vertex'");
+  auto open = test_stl::unit_cube_triangles();
+  open.pop_back();
+  test_stl::write_file("scene_open.stl", test_stl::ascii_stl(open));
+  expect_rejected(std::string("scene:\n  objects:\n    - name: m\n      shape: {type: mesh, file: ") +
+                      test_stl::kDir + "/scene_open.stl}\n",
+                  "objects[0].shape.file", "the mesh is not closed");
 }
 
 TEST(SceneLoad, AnObjFileNextToTheScenarioLoads) {
