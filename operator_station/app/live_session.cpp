@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace teleprog::station {
 namespace {
@@ -97,12 +98,16 @@ world::Object LiveSession::tool_object(double opening_m, const geometry::Pose& X
       hi = hi.cwiseMax(v);
     }
   }
+  const Vector3 centre_E = 0.5 * (lo + hi);
   world::Object o;
   o.name = kToolName;
-  const Pose X_ET = geometry::make_pose(geometry::Matrix3::Identity(), 0.5 * (lo + hi));
-  o.X_WO = X_WE * X_ET;
+  o.X_WO = X_WE * geometry::make_pose(geometry::Matrix3::Identity(), centre_E);
   o.shape = world::Polyhedron::box(hi - lo);
-  o.pieces = {o.shape};
+  for (const auto* f : {&g.finger_left, &g.finger_right}) {
+    std::vector<Vector3> v_T;
+    for (const auto& v : f->vertices) v_T.push_back(v - centre_E);
+    o.pieces.push_back(world::Polyhedron::convex_hull(v_T));
+  }
   o.fixed = false;
   o.movable = true;
   return o;
@@ -129,16 +134,53 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
 
 void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
   for (auto it = pending_updates_.begin(); it != pending_updates_.end(); it = pending_updates_.erase(it)) {
+    if (it->first == held_) continue;  // a held object moves with E (its grasp is not re-sensed)
     for (auto& o : scene_.objects) {
       if (o.name == it->first) o.X_WO = it->second;
     }
   }
   world::Scene scene = scene_;
-  scene.objects.push_back(tool_object(gripper_opening_m_, X_WE));
+  const world::Object tool = tool_object(gripper_opening_m_, X_WE);
+  if (held_.empty()) scene.objects.push_back(tool);
+  for (auto& o : scene.objects) {
+    if (o.name == held_) o.X_WO = X_WE * X_EO_held_;
+  }
   loop_.reset();  // it refers to the old world
   world_ = std::make_unique<world::World>(std::move(scene), config_.world, X_WE);
-  world_->grasp(kToolName);
+  if (held_.empty()) {
+    world_->grasp(kToolName);
+  } else {
+    // The fingers ride on E around the held object; they must not touch the environment
+    // (default monitoring: unwanted), the held object's contacts are the wanted ones.
+    world_->add_moving_body(kToolName, world::World::kEndEffector, X_WE.inverse() * tool.X_WO,
+                            tool.pieces);
+    world_->grasp(held_);
+  }
   loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);
+}
+
+void LiveSession::apply_events(const scripted::OperatorOutput& out) {
+  scripted::OperatorOutput rest;
+  for (const auto& e : out.events) {
+    if (e.kind == scripted::EventKind::grasp) {
+      const int b = world_->find_body(e.object);
+      if (b < 0) throw std::logic_error("grasp of '" + e.object + "', which check_plan accepted, is not in the world");
+      held_ = e.object;
+      X_EO_held_ = world_->X_WE().inverse() * world_->body_pose(b);
+      rebuild_world(world_->X_WE());
+    } else if (e.kind == scripted::EventKind::release) {
+      if (held_.empty()) continue;
+      const Pose X_WO = world_->X_WE() * X_EO_held_;
+      for (auto& o : scene_.objects) {
+        if (o.name == held_) o.X_WO = X_WO;
+      }
+      held_.clear();
+      rebuild_world(world_->X_WE());
+    } else {
+      rest.events.push_back(e);
+    }
+  }
+  scripted::apply_events(rest, *loop_, *world_);
 }
 
 int LiveSession::step_at(double t_s) const {
@@ -165,7 +207,8 @@ void LiveSession::cycle(double t_s) {
   if (!pending_updates_.empty() && loop_->last_world().contacts.empty()) rebuild_world(world_->X_WE());
 
   const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
-  scripted::apply_events(out, *loop_, *world_);
+  held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
+  apply_events(out);
   const master::LoopStep& ls = loop_->step(out.sample);
   const world::StepResult& w = loop_->last_world();
   const bool refused = w.status == world::StepStatus::refused_unwanted_collision;
@@ -281,13 +324,16 @@ void LiveSession::begin_recovery(const supervisor::RemoteError& e, double now_s,
 
 void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>& out) {
   // Roll the virtual world back to the workcell's state: E where the remote reported it, the
-  // model at the sensed poses.
+  // model at the sensed poses, the hand holding what it held when the failed step began.
+  const auto it = stream_step_.find(error_->stream_id);
+  const int step = it != stream_step_.end() ? it->second : std::max(0, op_.current_step() - 1);
+  // (scene_ keeps an object's pose from before its grasp, so rolling back past a grasp puts it
+  // where it was; rolling back past a release puts it in the hand again.)
+  if (const auto h = held_at_step_.find(step); h != held_at_step_.end()) std::tie(held_, X_EO_held_) = h->second;
   rebuild_world(to_pose(error_->X_WE));
   gen_.reset();
   recovered_below_seq_ = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
   out.emplace_back(supervisor_.resume(now_s));
-  const auto it = stream_step_.find(error_->stream_id);
-  const int step = it != stream_step_.end() ? it->second : std::max(0, op_.current_step() - 1);
   op_.restart_step(static_cast<std::size_t>(step));
   ++recoveries_;
   state_ = State::kRunning;

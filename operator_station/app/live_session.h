@@ -102,7 +102,8 @@ class LiveSession {
   /// gives initial_configuration, else the flange pointing down (R = diag(1, -1, -1)) at
   /// X_WB * (0.65, -0.15, 0.30), as remote_workcell/app/workcell_runner.cpp.
   static geometry::Pose initial_X_WE(const scenario::Scenario& scenario);
-  /// The tool box (size) and its centre in E for a gripper opening [m].
+  /// The tool for a gripper opening [m]: its shape is the fingers' bounding box (contact
+  /// features), its pieces the two fingers (distances), so an object fits between them.
   static world::Object tool_object(double opening_m, const geometry::Pose& X_WE);
 
  private:
@@ -110,6 +111,9 @@ class LiveSession {
   void cycle(double t_s);
   void submit(cmdgen::GeneratedStream stream, double now_s);
   void rebuild_world(const geometry::Pose& X_WE);
+  /// Grasp and release change what the World holds (the object instead of the tool), so they
+  /// rebuild it; every other event goes to scripted::apply_events.
+  void apply_events(const scripted::OperatorOutput& out);
   void begin_recovery(const supervisor::RemoteError& error, double now_s,
                       std::vector<transport::Message>& out);
   void finish_recovery(double now_s, std::vector<transport::Message>& out);
@@ -118,6 +122,11 @@ class LiveSession {
   LiveSessionConfig config_;
   geometry::Pose X_WB_;
   world::Scene scene_;  // the model without the tool (poses updated by the remote's sensing)
+  std::string held_;    // the grasped scene object ("": the World holds the tool)
+  geometry::Pose X_EO_held_ = geometry::Pose::Identity();  // its pose in E while held
+  // What was held at the start of each plan step: a rollback to step k restores it (the remote
+  // never ran the grasp or release the operator made after the failed command).
+  std::map<int, std::pair<std::string, geometry::Pose>> held_at_step_;
   double gripper_opening_m_;
   master::LoopParams loop_params_;
   std::unique_ptr<world::World> world_;

@@ -46,6 +46,16 @@ std::string to_json(const RunReport& r) {
   j["max_penetration_m"] = optional_json(r.max_penetration_m);
   j["final_pose_error_m"] = optional_json(r.final_pose_error_m);
   j["final_pose_error_rad"] = optional_json(r.final_pose_error_rad);
+  if (r.final_object_errors) {
+    j["final_object_errors"] = nlohmann::json::array();
+    for (const auto& e : *r.final_object_errors) {
+      j["final_object_errors"].push_back({{"object", e.object},
+                                          {"position_error_m", e.position_error_m},
+                                          {"orientation_error_rad", e.orientation_error_rad}});
+    }
+  } else {
+    j["final_object_errors"] = nullptr;
+  }
   j["wall_time_s"] = r.wall_time_s;
   return j.dump(2);
 }

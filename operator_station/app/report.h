@@ -6,8 +6,16 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace teleprog::station {
+
+/// How far the operator's model of a movable object is from where it really ended up.
+struct ObjectError {
+  std::string object;
+  double position_error_m = 0;
+  double orientation_error_rad = 0;
+};
 
 struct RunReport {
   std::string scenario;
@@ -23,6 +31,9 @@ struct RunReport {
   std::optional<double> max_penetration_m;
   std::optional<double> final_pose_error_m;
   std::optional<double> final_pose_error_rad;
+  /// In-process live runs: every movable object, virtual world's final pose vs the workcell's
+  /// true one (the distributed station cannot see the truth).
+  std::optional<std::vector<ObjectError>> final_object_errors;
   double wall_time_s = 0;
 };
 

@@ -160,6 +160,7 @@ void ScriptedOperator::start_step(const world::World& world, const world::StepRe
   st_.t_start_s = time_s() - dt_loop_;  // the cycle being served
   st_.X_WE_start = world.X_WE();
   st_.X_WE_goal = st_.X_WE_start;
+  st_.held_at_start = world.held();
   for (const world::Contact& c : last.contacts) st_.contacts_at_start.push_back({{c.f1.object, c.f2.object}, c.type});
 
   auto emit = [&](EventKind kind) -> OperatorEvent& {
@@ -290,7 +291,8 @@ int ScriptedOperator::evaluate_step(const world::World& world, const world::Step
       missing = "'" + s.object + "' is not held";
       break;
     case Action::release:
-      if (world.held().empty()) return 1;
+      // Released: nothing held, or no longer what was held (a station may hold its tool again).
+      if (world.held().empty() || world.held() != st_.held_at_start) return 1;
       missing = "'" + world.held() + "' is still held";
       break;
     case Action::insert:

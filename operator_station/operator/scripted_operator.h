@@ -96,6 +96,7 @@ class ScriptedOperator {
     Pose X_WE_goal = Pose::Identity();
     double u = 0;  // normalised speed in [0, 1]
     std::vector<std::pair<std::pair<int, int>, world::ContactType>> contacts_at_start;
+    std::string held_at_start;  // what the world held when the step started
   };
   void start_step(const world::World& world, const world::StepResult& last, filter::Mode mode);
   /// 1 complete, -1 failed (failure_ set), 0 running.

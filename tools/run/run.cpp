@@ -11,6 +11,7 @@
 #include "operator_station/app/program_session.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "remote_workcell/app/workcell_runner.h"
+#include "remote_workcell/sim/workcell_sim.h"
 
 #include <nlohmann/json.hpp>
 
@@ -106,6 +107,17 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
     const geometry::Pose X_WE_remote = workcell.observe().X_WE;
     report.final_pose_error_m = geometry::translation_distance(session.virtual_X_WE(), X_WE_remote);
     report.final_pose_error_rad = geometry::rotation_angle(session.virtual_X_WE(), X_WE_remote);
+    report.final_object_errors.emplace();
+    const world::World& model = session.world();
+    for (const auto& object : model.scene().objects) {
+      if (object.fixed) continue;
+      const int b = model.find_body(object.name);
+      const auto truth = workcell.simulation().object(object.name);
+      if (b < 0 || !truth) continue;  // absent in truth
+      const geometry::Pose X_WO_model = model.body_pose(b);
+      report.final_object_errors->push_back({object.name, geometry::translation_distance(X_WO_model, truth->X_WO),
+                                             geometry::rotation_angle(X_WO_model, truth->X_WO)});
+    }
   }
   report.wall_time_s = time::SteadyClock::steady_now_s() - wall_start_s;
   return report;
@@ -211,6 +223,13 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   if (!j.at("final_pose_error_m").is_null()) {
     report.final_pose_error_m = j.at("final_pose_error_m").get<double>();
     report.final_pose_error_rad = j.at("final_pose_error_rad").get<double>();
+  }
+  if (j.contains("final_object_errors") && !j.at("final_object_errors").is_null()) {
+    report.final_object_errors.emplace();
+    for (const auto& e : j.at("final_object_errors")) {
+      report.final_object_errors->push_back({e.at("object").get<std::string>(), e.at("position_error_m").get<double>(),
+                                             e.at("orientation_error_rad").get<double>()});
+    }
   }
   s.stats.statuses_inferred = j.at("statuses_inferred").get<std::uint64_t>();
   report.wall_time_s = j.at("wall_time_s").get<double>();
