@@ -326,11 +326,38 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
   // Roll the virtual world back to the workcell's state: E where the remote reported it, the
   // model at the sensed poses, the hand holding what it held when the failed step began.
   const auto it = stream_step_.find(error_->stream_id);
-  const int step = it != stream_step_.end() ? it->second : std::max(0, op_.current_step() - 1);
+  int step = it != stream_step_.end() ? it->second : std::max(0, op_.current_step() - 1);
   // (scene_ keeps an object's pose from before its grasp, so rolling back past a grasp puts it
   // where it was; rolling back past a release puts it in the hand again.)
-  if (const auto h = held_at_step_.find(step); h != held_at_step_.end()) std::tie(held_, X_EO_held_) = h->second;
-  rebuild_world(to_pose(error_->X_WE));
+  auto roll_back_to = [&](int k) {
+    if (const auto h = held_at_step_.find(k); h != held_at_step_.end()) std::tie(held_, X_EO_held_) = h->second;
+    // Holding an object, the hand goes where the object was sensed: the reported flange is
+    // behind the compliant wrist, whose deflection under a preload (mm at 10 N) would put the
+    // modelled object into the surface it is pressed on.
+    Pose X_WE = to_pose(error_->X_WE);
+    if (const auto o = sensed_at_request_.find(held_); !held_.empty() && o != sensed_at_request_.end()) {
+      // Position only: the flange's orientation is kept (a tilt in the sensed pose would turn
+      // a face contact into an edge contact in the model).
+      X_WE.translation() = o->second.translation() - X_WE.linear() * X_EO_held_.translation();
+    }
+    rebuild_world(X_WE);
+  };
+  roll_back_to(step);
+  // A contact step (slide, pivot, push) cannot restart without its contact, which the remote's
+  // compliance may leave a fraction of a millimetre open: re-run from the last approach then.
+  const auto& steps = op_.plan().steps;
+  const auto needs_contact = [](scripted::Action a) {
+    return a == scripted::Action::slide || a == scripted::Action::pivot || a == scripted::Action::push;
+  };
+  if (needs_contact(steps[static_cast<std::size_t>(step)].action) && world_->evaluate().contacts.empty()) {
+    for (int k = step - 1; k >= 0; --k) {
+      if (steps[static_cast<std::size_t>(k)].action == scripted::Action::approach) {
+        step = k;
+        roll_back_to(step);
+        break;
+      }
+    }
+  }
   gen_.reset();
   recovered_below_seq_ = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
   out.emplace_back(supervisor_.resume(now_s));
@@ -356,7 +383,11 @@ void LiveSession::on_message(const transport::Message& message, double now_s) {
         pending_updates_.erase(o.name);
       }
     }
-    if (state_ == State::kAwaitingEnvironment && u->reason == "request") env_request_s_ = -1;  // answered
+    if (state_ == State::kAwaitingEnvironment && u->reason == "request") {
+      env_request_s_ = -1;  // answered
+      sensed_at_request_.clear();
+      for (const auto& o : u->objects) sensed_at_request_[o.name] = to_pose(o.X_WO);
+    }
     return;
   }
   supervisor_.on_message(message, now_s);

@@ -142,6 +142,7 @@ class LiveSession {
   double plan_done_s_ = -1;
   double last_sample_s_ = -1;
   std::map<std::string, geometry::Pose> pending_updates_;  // sensed X_WO not yet applied
+  std::map<std::string, geometry::Pose> sensed_at_request_;  // the recovery's environment answer
   std::vector<std::pair<double, int>> sample_steps_;  // (t_s, plan step) per sample
   std::map<std::uint64_t, int> stream_step_;          // stream id -> plan step at its end
   std::vector<cmdgen::GeneratedStream> streams_;

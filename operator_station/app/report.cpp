@@ -51,7 +51,9 @@ std::string to_json(const RunReport& r) {
     for (const auto& e : *r.final_object_errors) {
       j["final_object_errors"].push_back({{"object", e.object},
                                           {"position_error_m", e.position_error_m},
-                                          {"orientation_error_rad", e.orientation_error_rad}});
+                                          {"orientation_error_rad", e.orientation_error_rad},
+                                          {"model_xyz_m", e.model_xyz_m},
+                                          {"true_xyz_m", e.true_xyz_m}});
     }
   } else {
     j["final_object_errors"] = nullptr;

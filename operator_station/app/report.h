@@ -4,6 +4,7 @@
 
 #include "operator_station/app/program_session.h"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@ struct ObjectError {
   std::string object;
   double position_error_m = 0;
   double orientation_error_rad = 0;
+  std::array<double, 3> model_xyz_m{};  ///< final origin in the operator's model, W
+  std::array<double, 3> true_xyz_m{};   ///< final origin at the remote site, W
 };
 
 struct RunReport {

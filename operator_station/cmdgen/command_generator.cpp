@@ -138,6 +138,7 @@ void validate(const GeneratorConfig& c) {
                                 std::to_string(c.guard_factor));
   }
   positive(c.slide_off_accel_m_per_s2, "slide_off_accel_m_per_s2");
+  positive(c.slide_into_contact_guard, "slide_into_contact_guard");
   positive(c.departure_m, "departure_m");
   positive(c.secondary_min, "secondary_min");
   decimals(c.length_decimals, "length_decimals");
@@ -478,8 +479,10 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
       std::array<lang::Scalar, 3> f{};
       bool any = false;
       for (int i = 0; i < 3; ++i) {
-        const double c = force[static_cast<std::size_t>(i)] ? 0.0 : round_to(n_T(i), 1e3);
-        f[static_cast<std::size_t>(i)] = build::scalar(c, kFContact);
+        const double c = force[static_cast<std::size_t>(i)]
+                             ? 0.0
+                             : round_to(n_T(i) * config_.slide_into_contact_guard, 1e3);
+        f[static_cast<std::size_t>(i)] = build::scalar(c, kFSlide);
         any = any || c != 0.0;
       }
       if (any) guards.push_back(build::guard(Op::kGuardForce, build::vector(f), build::number(0)));

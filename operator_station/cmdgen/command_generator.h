@@ -21,7 +21,7 @@
 //  - in contact: Contact (f1, f2) when the declared contact differs, the §8.2 task frame
 //    (LabelVector / CreateFrame / AssignFrame) when it changes, AssignMode and Force (§8.3) when
 //    they change, then one Slide or Pivot per kept segment;
-//  - sliding into a new contact: GuardForce with F_contact along the new normal (§8.4.1);
+//  - sliding into a new contact: GuardForce along the new normal, above the sliding friction (§8.4.1);
 //    sliding off a supporting feature: GuardAcceleration on its force-controlled axis (§8.4.1);
 //  - pivoting into a new contact: GuardForce (0, <l*F_stick ...>) with the torque of App. C and
 //    Pivot (target features; l; o) (§8.4.2);
@@ -138,6 +138,11 @@ struct GeneratorConfig {
   double guard_factor = 2.0;
   /// §8.4.1 slide off a feature: acceleration guard on the force-controlled axis [m/s^2].
   double slide_off_accel_m_per_s2 = 2.0;
+  /// Sliding into a new contact (§8.4.1): the force guard along the new normal, as a multiple
+  /// of F_slide. It must exceed the friction the slide meets on the way (mu * F_slide: a force
+  /// guard sees any resistance to the motion, and friction opposes it just as the new contact
+  /// does) plus the controller's transients; 1.0 rides over mu <= 0.5 with margin.
+  double slide_into_contact_guard = 1.0;
   /// A step that removes a contact and translates the wrist along its normal by at least this
   /// is a deliberate departure (§6.3.6 "decisive pull"): no guard, it opens the next stream.
   double departure_m = 1e-4;

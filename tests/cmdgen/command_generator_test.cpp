@@ -447,7 +447,7 @@ TEST(ContactChanges, SlidingIntoAWallIsGuardedByTheForceAlongTheSlide) {
   ASSERT_EQ(streams.size(), 1u);
   EXPECT_TRUE(contains_run(lines(streams[0]), {"AssignMode (P, P, F, F, F, P)",
                                                "Force (<0, 0, -F_slide>, 0)",
-                                               "GuardForce (<-F_contact, 0, 0>, 0)",
+                                               "GuardForce (<-F_slide, 0, 0>, 0)",
                                                "Slide (<0.06, 0, 0>)"}))
       << joined(streams[0]);
   expect_valid(streams);

@@ -207,3 +207,55 @@ TEST(LiveSession, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableW
 
 }  // namespace
 }  // namespace teleprog::run
+
+namespace teleprog::run {
+namespace {
+
+const station::ObjectError& final_error(const station::RunReport& r, const std::string& object) {
+  static const station::ObjectError none{};
+  if (!r.final_object_errors) return none;
+  for (const auto& e : *r.final_object_errors) {
+    if (e.object == object) return e;
+  }
+  return none;
+}
+
+// Each scenario's truth makes one generated guarded motion fail at the remote; the station must
+// roll back (the grasped object still in the hand), update its model and finish the task.
+TEST(LiveScenarios, PickAndPlacePutsTheBlockOnTheStandAfterOneRecoveryOverLanAndEarthMoon) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/pick_and_place.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
+    const auto& block = final_error(r, "block");
+    ASSERT_EQ(block.object, "block") << link;
+    // Really on the stand: the stand's true top is z = 0.098, the block's half height 0.025;
+    // 2 mm covers the wrist's compliance and the release. And where the model has it.
+    EXPECT_NEAR(block.true_xyz_m[0], 0.74, 0.005) << link;
+    EXPECT_NEAR(block.true_xyz_m[2], 0.098 + 0.025, 0.002) << link;
+    EXPECT_LT(block.position_error_m, 0.002) << link;
+  }
+}
+
+TEST(LiveScenarios, PegInHoleTouchesTheSensedFixtureAndTheRemoteInsertsThePeg) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/peg_in_hole.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    const auto& peg = final_error(r, "peg");
+    ASSERT_EQ(peg.object, "peg") << link;
+    // In the hole (centre x = 0.73, y = -0.15, 0.5 mm clearance per side) and 15 mm below the
+    // true plate top (z = 0.110): centre at 0.110 - 0.015 + 0.03, within the depth tolerance.
+    EXPECT_NEAR(peg.true_xyz_m[0], 0.73, 0.001) << link;
+    EXPECT_NEAR(peg.true_xyz_m[1], -0.15, 0.001) << link;
+    EXPECT_NEAR(peg.true_xyz_m[2], 0.110 - 0.015 + 0.03, 0.002) << link;
+  }
+}
+
+}  // namespace
+}  // namespace teleprog::run

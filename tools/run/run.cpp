@@ -115,8 +115,15 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
       const auto truth = workcell.simulation().object(object.name);
       if (b < 0 || !truth) continue;  // absent in truth
       const geometry::Pose X_WO_model = model.body_pose(b);
-      report.final_object_errors->push_back({object.name, geometry::translation_distance(X_WO_model, truth->X_WO),
-                                             geometry::rotation_angle(X_WO_model, truth->X_WO)});
+      station::ObjectError e;
+      e.object = object.name;
+      e.position_error_m = geometry::translation_distance(X_WO_model, truth->X_WO);
+      e.orientation_error_rad = geometry::rotation_angle(X_WO_model, truth->X_WO);
+      for (int i = 0; i < 3; ++i) {
+        e.model_xyz_m[static_cast<std::size_t>(i)] = X_WO_model.translation()(i);
+        e.true_xyz_m[static_cast<std::size_t>(i)] = truth->X_WO.translation()(i);
+      }
+      report.final_object_errors->push_back(e);
     }
   }
   report.wall_time_s = time::SteadyClock::steady_now_s() - wall_start_s;
@@ -227,8 +234,13 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   if (j.contains("final_object_errors") && !j.at("final_object_errors").is_null()) {
     report.final_object_errors.emplace();
     for (const auto& e : j.at("final_object_errors")) {
-      report.final_object_errors->push_back({e.at("object").get<std::string>(), e.at("position_error_m").get<double>(),
-                                             e.at("orientation_error_rad").get<double>()});
+      station::ObjectError oe;
+      oe.object = e.at("object").get<std::string>();
+      oe.position_error_m = e.at("position_error_m").get<double>();
+      oe.orientation_error_rad = e.at("orientation_error_rad").get<double>();
+      oe.model_xyz_m = e.at("model_xyz_m").get<std::array<double, 3>>();
+      oe.true_xyz_m = e.at("true_xyz_m").get<std::array<double, 3>>();
+      report.final_object_errors->push_back(oe);
     }
   }
   s.stats.statuses_inferred = j.at("statuses_inferred").get<std::uint64_t>();
