@@ -199,6 +199,32 @@ void Supervisor::on_state(const transport::WorkcellState& state, double now_s) {
     }
   }
   sender_.on_ack(std::min(state.last_done_seq, sender_.next_seq() - 1));
+  infer_failure(state, now_s);
+}
+
+void Supervisor::infer_failure(const transport::WorkcellState& state, double now_s) {
+  // A workcell in error halts at the command after its last done one. If that command is still
+  // open here, its failed status and the alert were both lost (lossy links): fail it from the
+  // state. A state from before a resume names a command that is already final here.
+  if (state.controller != transport::WorkcellState::Controller::kError || halted_ || aborted_) return;
+  TrackedCommand* c = find_mutable(state.last_done_seq + 1);
+  if (c == nullptr || !(c->state == CommandState::kSent || c->state == CommandState::kAccepted ||
+                        c->state == CommandState::kStarted)) {
+    return;
+  }
+  CommandStatus failed;
+  failed.stream_id = c->stream_id;
+  failed.seq = c->seq;
+  failed.state = CommandStatus::State::kFailed;
+  failed.reason = "failed at the remote (inferred from the workcell state: status and alert lost)";
+  failed.achieved_pose = state.X_WE;
+  failed.wrench_E = state.wrench_E;
+  c->state = CommandState::kFailed;
+  c->finished_s = now_s;
+  c->reason = failed.reason;
+  c->achieved_pose = failed.achieved_pose;
+  ++stats_.statuses_inferred;
+  on_failure(failed, now_s);
 }
 
 void Supervisor::on_message(const transport::Message& message, double now_s) {

@@ -126,6 +126,7 @@ class Supervisor {
   std::vector<transport::Message> send_next(double now_s);
   transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s);
   void count_uplink(const transport::Message& message);
+  void infer_failure(const transport::WorkcellState& state, double now_s);
   void on_failure(const transport::CommandStatus& status, double now_s);
   void on_state(const transport::WorkcellState& state, double now_s);
   void drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped);

@@ -183,5 +183,31 @@ TEST(Supervisor, AWorkcellStateCompletesCommandsWhoseStatusWasLost) {
   EXPECT_EQ(sup.last_done_seq(), 3u);
 }
 
+TEST(Supervisor, AWorkcellStateInErrorFailsTheCommandWhoseStatusAndAlertWereLost) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  transport::WorkcellState state;
+  state.last_done_seq = 2;
+  state.controller = transport::WorkcellState::Controller::kError;
+  state.X_WE.p_m = {0.5, -0.1, 0.2};
+  sup.on_message(state, 4.0);
+  EXPECT_TRUE(sup.halted());
+  EXPECT_EQ(sup.find(3)->state, CommandState::kFailed);
+  const auto error = sup.take_error();
+  ASSERT_TRUE(error.has_value());
+  EXPECT_EQ(error->seq, 3u);
+  EXPECT_EQ(error->op, "Slide");
+  EXPECT_EQ(error->X_WE.p_m[0], 0.5);
+  EXPECT_NE(error->reason.find("status and alert lost"), std::string::npos) << error->reason;
+  EXPECT_EQ(error->dropped, (std::vector<std::uint64_t>{4, 5, 6}));
+  // The same state again after the resume (still in flight) must not raise a second error.
+  sup.resume(5.0);
+  sup.on_message(state, 5.5);
+  EXPECT_FALSE(sup.halted());
+  EXPECT_FALSE(sup.take_error().has_value());
+}
+
 }  // namespace
 }  // namespace teleprog::supervisor
