@@ -165,13 +165,15 @@ double HybridController::unexpected_force_N() const {
   return std::max(f.norm() - f0_norm, across.norm());
 }
 
+Vector3 HybridController::p_WTo_now() const { return prim_.X_WT * Vector3(x_.head<3>()); }
+
 Vector6 HybridController::wrench_in_T(const ControllerInput& in) const {
   const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
   const Matrix3 R_TW = prim_.X_WT.linear().transpose();
   const Vector6 F_S = in.F_S - bias_S_;
   const Vector3 f_W = X_WS.linear() * F_S.head<3>();
   const Vector3 t_W = X_WS.linear() * F_S.tail<3>() +
-                      (X_WS.translation() - prim_.X_WT.translation()).cross(f_W);
+                      (X_WS.translation() - p_WTo_now()).cross(f_W);
   Vector6 F;
   F.head<3>() = R_TW * f_W;
   F.tail<3>() = R_TW * t_W;
@@ -326,7 +328,7 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
 
   const double kt = params_.wrist_stiffness_N_per_m.mean();
   const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
-  const double lever = (X_WS.translation() - prim_.X_WT.translation()).norm();
+  const double lever = (X_WS.translation() - p_WTo_now()).norm();
   const double kr = params_.wrist_stiffness_Nm_per_rad.mean() + kt * lever * lever;
   auto stiffness = [&](int i) { return i < 3 ? kt : kr; };
   auto admittance_step = [&](int i, double target) {

@@ -118,6 +118,42 @@ TEST(HybridController, ForceControlledSlideKeepsTheNormalForceWithinTwentyPercen
   EXPECT_NEAR(rig.sim->X_WE().translation().x() - x0, -0.10, 0.002);
 }
 
+TEST(HybridController, PlaneSlideTakesMomentsAboutTheTravellingContactPointAndKeepsTheBlockFlat) {
+  // A face/face slide of a held block on the table (§8.2): z and the tilts rx, ry
+  // force-controlled at zero torque, the task frame at the contact point when the slide starts.
+  // The moments must be taken about the point that travels with the hand: about the fixed start
+  // point the normal force has a lever that grows with the slide, and zero-torque control tilts
+  // the hand to cancel it (0.044 rad after 9 cm in the corner_slide scenario before the mend).
+  Rig rig;
+  rig.options.initial_opening_m = 0.07;
+  const double flange_z = kTableTop + 0.01 + tip_offset(rig.options);  // fingertips 1 cm up
+  const Vector3 p_block(0.60, -0.15, kTableTop + 0.02);
+  const auto block = box("block", Vector3(0.03, 0.04, 0.04), world_axes_at(p_block), false, 0.2);
+  rig.build({table(), block}, ik(rig.model, down_at(Vector3(p_block.x(), p_block.y(), flange_z))));
+  Primitive grasp;
+  grasp.kind = PrimitiveKind::kGrasp;
+  ASSERT_EQ(rig.ctl->start(grasp, rig.input()), "");
+  rig.run(3.0);
+  ASSERT_EQ(rig.sim->gripper().grasped, "block") << rig.ctl->report().message;
+  const Pose X_WE0 = rig.sim->X_WE();
+  Primitive slide;
+  slide.kind = PrimitiveKind::kSlide;
+  slide.X_WT = world_axes_at(Vector3(p_block.x(), p_block.y(), kTableTop));
+  slide.selection = control::Selection::from_string("PPFFFP");
+  slide.preload_T << 0, 0, -10.0, 0, 0, 0;
+  slide.displacement_T << 0.09, 0, 0, 0, 0, 0;
+  ASSERT_EQ(rig.ctl->start(slide, rig.input()), "");
+  double worst_tilt = 0;
+  rig.run(10.0, [&] {
+    worst_tilt = std::max(worst_tilt, geometry::rotation_angle(world_axes_at(p_block), rig.sim->object("block")->X_WO));
+  });
+  ASSERT_EQ(rig.ctl->report().termination, Termination::kCompleted) << rig.ctl->report().message;
+  EXPECT_NEAR(rig.sim->X_WE().translation().x() - X_WE0.translation().x(), 0.09, 0.003);
+  // Friction (0.5 x 10 N at the block's bottom) and the grasp's give leave a few mrad; 0.01 rad
+  // is a quarter of what the fixed moment point gave.
+  EXPECT_LT(worst_tilt, 0.01);
+}
+
 scenario::Scenario moved_block_scenario() {
   const std::string text = R"(
 robot: puma560.yaml
