@@ -1,5 +1,6 @@
 #include "operator_station/app/live_session.h"
 
+#include "common/log/log.h"
 #include "common/robot/geometry.h"
 #include "common/robot/kinematics.h"
 #include "operator_station/operator/plan.h"
@@ -323,6 +324,7 @@ void LiveSession::begin_recovery(const supervisor::RemoteError& e, double now_s,
 }
 
 void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>& out) {
+  constexpr double kMaxSeparation_m = 0.005;
   // Roll the virtual world back to the workcell's state: E where the remote reported it, the
   // model at the sensed poses, the hand holding what it held when the failed step began.
   const auto it = stream_step_.find(error_->stream_id);
@@ -341,6 +343,14 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
       X_WE.translation() = o->second.translation() - X_WE.linear() * X_EO_held_.translation();
     }
     rebuild_world(X_WE);
+    // The sensed poses put the held object on (a few um into) the surface it rests on, and a
+    // world step cannot stop a pair that starts overlapped from going deeper: move out first.
+    const double moved_m = world_->separate(kMaxSeparation_m);
+    if (moved_m < 0) {
+      log::warn("rollback: the virtual tool stays in penetration (no way out within {} m)", kMaxSeparation_m);
+    } else if (moved_m > 0) {
+      log::info("rollback: moved the virtual tool {:.6f} m out of penetration", moved_m);
+    }
   };
   roll_back_to(step);
   // A contact step (slide, pivot, push) cannot restart without its contact, which the remote's

@@ -3,6 +3,7 @@
 #include "operator_station/world/motion.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -267,6 +268,24 @@ const StepResult& World::evaluate() {
   result_.penetration = false;
   collect_contacts(X0_, state_now_);
   return finish(0.0);
+}
+
+double World::separate(double max_m) {
+  if (!evaluate().penetration) return 0.0;
+  const Pose X_WE0 = X_WE();
+  const std::array<Vector3, 6> directions = {Vector3::UnitZ(),  -Vector3::UnitZ(), Vector3::UnitX(),
+                                             -Vector3::UnitX(), Vector3::UnitY(),  -Vector3::UnitY()};
+  for (double d = 1e-5; d <= max_m * (1 + 1e-12); d *= 1.25) {
+    for (const Vector3& u : directions) {
+      Pose X = X_WE0;
+      X.translation() += d * u;
+      set_frame_pose(kEndEffector, X);
+      if (!evaluate().penetration) return d;
+    }
+  }
+  set_frame_pose(kEndEffector, X_WE0);
+  evaluate();
+  return -1.0;
 }
 
 const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_WF_cmd) {

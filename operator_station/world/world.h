@@ -106,6 +106,13 @@ class World {
   const StepResult& step(const geometry::Displacement& delta_E);
   /// Contacts at the current pose without moving (e.g. initial contacts).
   const StepResult& evaluate();
+  /// When a monitored pair is in penetration at the current pose (a pose placed from sensed
+  /// data, e.g. a rollback), moves E out by the shortest translation along +-x, +-y, +-z of W
+  /// that clears every pair, trying lengths from 10 um growing by 1.25x up to max_m. Steps that
+  /// start overlapped cannot stop a pair from going deeper, hence this. Returns the distance
+  /// moved [m] (0 when nothing penetrated), or a negative value when no such translation
+  /// within max_m exists (E is then left where it was).
+  double separate(double max_m);
 
   // ---- inspection ----
   std::size_t body_count() const { return bodies_.size(); }

@@ -206,6 +206,35 @@ TEST(WorldStep, NonFiniteCommandsAreRejectedWithoutMotion) {
   EXPECT_TRUE(w.X_WE().isApprox(make({0, 0, 0.2}), 0.0));
 }
 
+TEST(WorldSeparate, AHeldBlockPlacedSlightlyIntoTheTableIsMovedUpJustOutOfIt) {
+  // A rollback places the block from sensed data: tilted 0.01 rad about y on the table, one
+  // bottom edge 0.5 mm (0.05 m x 0.01) below the top.
+  const Pose X0 = make({0, 0, 0.05}, {0, 0.01, 0});
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  ASSERT_TRUE(w.evaluate().penetration);
+  const double moved = w.separate(0.005);
+  // The shortest way out is up by the edge's depth plus epsilon, found on a 1.25x ladder of
+  // lengths (so within 25 % above it).
+  const double depth = 0.05 * (std::sin(0.01) + std::cos(0.01)) - 0.05;  // lowest edge below the top
+  EXPECT_GT(moved, depth);
+  EXPECT_LT(moved, 1.25 * (depth + w.params().epsilon_m) + 1e-9);
+  EXPECT_NEAR(w.X_WE().translation().z() - 0.05, moved, 1e-12);
+  EXPECT_FALSE(w.evaluate().penetration);
+  EXPECT_GE(min_exact_distance(w), 0.0);
+  // Now clear: nothing to do.
+  EXPECT_EQ(w.separate(0.005), 0.0);
+}
+
+TEST(WorldSeparate, NoTranslationWithinTheLimitLeavesTheBlockWhereItWasAndSaysSo) {
+  const Pose X0 = make({0, 0, 0.03});  // 2 cm into the table
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  EXPECT_LT(w.separate(0.005), 0.0);
+  EXPECT_TRUE(w.X_WE().isApprox(X0));
+  EXPECT_TRUE(w.evaluate().penetration);
+}
+
 TEST(WorldMonitoring, UnknownNamesInTheCollisionListsAreRejected) {
   World w(table_wall_block(make({0, 0, 0.2})), WorldParams{}, make({0, 0, 0.2}));
   try {
