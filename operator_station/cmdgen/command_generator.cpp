@@ -221,6 +221,8 @@ std::vector<GeneratedStream> CommandGenerator::step(const Sample& s) {
           if (moved.dot(c.n_W.normalized()) >= config_.departure_m) departure = true;
         }
         if (open_mode_ != MotionMode::kSlide) departure = true;
+        // A grasp or release changes what is held, and with it the contacts: nothing slid off.
+        if (s.gripper) departure = true;
       }
       if (added || !departure) {
         buffer_.push_back(s);

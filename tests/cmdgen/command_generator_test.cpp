@@ -494,6 +494,32 @@ TEST(ContactChanges, SlidingOffTheSupportIsGuardedByAccelerationOnTheForceAxis) 
   expect_valid(streams);
 }
 
+TEST(ContactChanges, AReleaseThatEndsTheContactsIsNotASlideOff) {
+  // The operator slides a held block 5 cm, then releases it in the slide mode: the hand no
+  // longer holds what touched the table, so the contacts vanish with no pull. That is the
+  // release, not the end of the support: the Slide gets no acceleration guard (it would never
+  // fire and the remote would fail the Slide as "guard not met").
+  std::vector<Sample> h;
+  for (int i = 0; i <= 30; ++i) {
+    const Vector3 c(0.05 * min_jerk(i / 30.0), 0.0, 0.0);
+    h.push_back(make_sample(i / kRate, geometry::make_pose(Matrix3::Identity(), c + Vector3(0, 0, 0.1)),
+                            MotionMode::kSlide,
+                            {make_contact(FeatureType::face, 5, FeatureType::face, 0, ContactType::face_face, c,
+                                          Vector3::UnitZ())}));
+  }
+  h.push_back(make_sample(31 / kRate, h.back().X_WE, MotionMode::kSlide, {}));
+  h.back().gripper = GripperEvent{GripperEvent::Kind::kRelease, "", ""};
+  CommandGenerator gen;
+  const auto streams = run(gen, h);
+  ASSERT_GE(streams.size(), 2u);
+  for (const auto& g : streams) {
+    for (const auto& cmd : g.commands) EXPECT_NE(cmd.op, lang::Op::kGuardAcceleration) << joined(g);
+  }
+  EXPECT_EQ(lang::print(streams[0].commands.back()), "Slide (<0.05, 0, 0>)");
+  EXPECT_EQ(lang::print(streams.back().commands.back()), "Release ()");
+  expect_valid(streams);
+}
+
 TEST(ContactChanges, PullingAwayFromTheContactIsNotGuardedAndStartsTheNextStream) {
   std::vector<Sample> h;
   const Vector3 c(0, 0, 0);
