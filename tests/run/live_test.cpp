@@ -257,5 +257,25 @@ TEST(LiveScenarios, PegInHoleTouchesTheSensedFixtureAndTheRemoteInsertsThePeg) {
   }
 }
 
+TEST(LiveScenarios, CornerSlideMeetsTheSensedWallAndLeavesTheBlockInTheTrueCorner) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/corner_slide.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
+    const auto& block = final_error(r, "block");
+    ASSERT_EQ(block.object, "block") << link;
+    // Against the true wall (face x = 0.72, half width 0.025) within 1 mm, on the table (top
+    // 0.07), slid about 5 cm along the corner from y = -0.15 (the slide stops short by the
+    // wrist's lag under friction: 5 mm allowed), flat.
+    EXPECT_NEAR(block.true_xyz_m[0], 0.72 - 0.025, 0.001) << link;
+    EXPECT_NEAR(block.true_xyz_m[1], -0.20, 0.005) << link;
+    EXPECT_NEAR(block.true_xyz_m[2], 0.07 + 0.025, 0.001) << link;
+    EXPECT_LT(block.orientation_error_rad, 0.01) << link;
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::run
