@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace teleprog::filter {
 
@@ -211,6 +212,25 @@ Displacement wrist_motion_from_contact_rotation(const Matrix3& R_BF, const Vecto
   return geometry::displace_point(Displacement{Vector3::Zero(), r_B}, -p_W);
 }
 
+Vector3 tilt_pivot(const Constraint& c, const Vector3& r_W) {
+  // A point x of the patch moves along n at n . (r x (x - q)) = (x - q) . (n x r): every corner
+  // lifts (or stays) when q minimises x . (n x r). Corners within a micrometre of the minimum
+  // form the pivot edge; its midpoint is the pivot.
+  const Vector3 u = c.n_W.normalized().cross(r_W);
+  if (!(u.norm() > 1e-15)) return c.p_EoC_W;
+  const Vector3 u_hat = u.normalized();
+  const world::ContactPatch& patch = c.patch_EoP_W;
+  double lo = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < patch.size; ++i) lo = std::min(lo, patch.corners[static_cast<std::size_t>(i)].dot(u_hat));
+  Vector3 q = Vector3::Zero();
+  int n = 0;
+  for (int i = 0; i < patch.size; ++i) {
+    const Vector3& x = patch.corners[static_cast<std::size_t>(i)];
+    if (x.dot(u_hat) <= lo + 1e-6) q += x, ++n;
+  }
+  return q / n;
+}
+
 Displacement pivot_single(const Displacement& d_W, const Constraint& c, const FilterParams& p,
                           bool* ok) {
   const Vector3& pv = c.p_EoC_W;
@@ -229,6 +249,13 @@ Displacement pivot_single(const Displacement& d_W, const Constraint& c, const Fi
   } else if (cls == ContactClass::plane) {
     r_F.x() = upsilon(r_F.x(), p.pivot_threshold_rad);  // Eq. 23
     r_F.y() = upsilon(r_F.y(), p.pivot_threshold_rad);
+    if ((r_F.x() != 0 || r_F.y() != 0) && c.patch_EoP_W.size > 0) {
+      // A decisive tilt lowers the contact order: MO turns about the patch's edge (or corner)
+      // on the side that lifts, the §5.7 tumble, not about the centroid (half the face would
+      // go into the surface and the world step would stop it at once).
+      if (ok) *ok = true;
+      return wrist_motion_from_contact_rotation(R_BF, r_F, tilt_pivot(c, geometry::map_rpy(R_BF.transpose(), r_F)));
+    }
   }
   if (ok) *ok = true;
   return wrist_motion_from_contact_rotation(R_BF, r_F, pv);

@@ -108,6 +108,11 @@ Vector3 contact_rotation(const Displacement& d_W, const Vector3& p_W, const Matr
 /// Eq. 21: Υ(x) = 0 if |x| < ξ else x.
 inline double upsilon(double x, double xi) { return (x < xi && x > -xi) ? 0.0 : x; }
 
+/// The point (from the wrist centre, in W) about which a plane contact tilts by the rotation
+/// r_W (in W): the midpoint of the contact patch's corners on the side that stays down (the
+/// patch's support in -(n x r)). The centroid p when the contact has no patch or r is about n.
+Vector3 tilt_pivot(const Constraint& c, const Vector3& r_W);
+
 /// Eq. 19 (line) and Eq. 22 (plane) filtering frames R_BF; identity for point contacts.
 Matrix3 pivot_filter_frame(const Constraint& c, ContactClass cls);
 

@@ -76,9 +76,34 @@ Vector3 normal_O(const Polyhedron& P, const Feature& f) {
 
 Vector3 toward(const Vector3& n, const Vector3& u) { return n.dot(u) < 0 ? Vector3(-n) : n; }
 
-// Centroid of the overlap of two convex faces, in W, projected on the environment face's plane.
+// At most kMaxPatch corners of a convex polygon with normal n: all of them, or those that
+// support it in kMaxPatch evenly spread in-plane directions.
+ContactPatch patch_of(const std::vector<Vector3>& poly, const Vector3& n) {
+  ContactPatch patch;
+  if (poly.size() <= static_cast<std::size_t>(kMaxPatch)) {
+    for (const Vector3& p : poly) patch.corners[static_cast<std::size_t>(patch.size++)] = p;
+    return patch;
+  }
+  const Vector3 u = (poly[1] - poly[0]).normalized();
+  const Vector3 v = n.cross(u).normalized();
+  int last = -1;
+  for (int k = 0; k < kMaxPatch; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / kMaxPatch;
+    const Vector3 d = std::cos(a) * u + std::sin(a) * v;
+    int best = 0;
+    for (std::size_t i = 1; i < poly.size(); ++i) {
+      if (poly[i].dot(d) > poly[static_cast<std::size_t>(best)].dot(d)) best = static_cast<int>(i);
+    }
+    if (best != last) patch.corners[static_cast<std::size_t>(patch.size++)] = poly[static_cast<std::size_t>(best)];
+    last = best;
+  }
+  return patch;
+}
+
+// Centroid and polygon of the overlap of two convex faces, in W, projected on the environment
+// face's plane.
 bool overlap_centroid(const std::vector<Vector3>& subject, const std::vector<Vector3>& clip,
-                      const Vector3& n, Vector3& centroid) {
+                      const Vector3& n, Vector3& centroid, ContactPatch* patch) {
   thread_local std::vector<Vector3> poly, next;
   poly.assign(subject.begin(), subject.end());
   for (std::size_t i = 0; i < clip.size() && !poly.empty(); ++i) {
@@ -105,6 +130,7 @@ bool overlap_centroid(const std::vector<Vector3>& subject, const std::vector<Vec
   }
   if (std::abs(area) <= 1e-18) return false;
   centroid = c / area;
+  *patch = patch_of(poly, n);
   return true;
 }
 
@@ -124,6 +150,10 @@ Constraint make_constraint(const Contact& c, const Vector3& p_WoEo_W) {
   k.type = c.type;
   k.object1 = c.f1.object;
   k.object2 = c.f2.object;
+  k.patch_EoP_W.size = c.patch_W.size;
+  for (int i = 0; i < c.patch_W.size; ++i) {
+    k.patch_EoP_W.corners[static_cast<std::size_t>(i)] = c.patch_W.corners[static_cast<std::size_t>(i)] - p_WoEo_W;
+  }
   return k;
 }
 
@@ -305,7 +335,9 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
       }
       for (int i : B.loop) clip.push_back(X_WO * O.vertices()[i]);
       Vector3 centroid;
-      if (overlap_centroid(subject, clip, n2, centroid)) c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
+      if (overlap_centroid(subject, clip, n2, centroid, &c.patch_W)) {
+        c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
+      }
     }
   } else if (c.type == ContactType::edge_edge_parallel) {
     const Vector3 a0 = X_WM * M.vertices()[M.edges()[f1.index].v0];

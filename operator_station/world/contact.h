@@ -9,6 +9,7 @@
 
 #include "operator_station/world/polyhedron.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,6 +52,16 @@ std::string describe(const Feature& f1, const Feature& f2);
 /// face 2.
 inline int order(FeatureType t) { return static_cast<int>(t); }
 
+/// The polygon of a face/face contact (the overlap of the two faces, on the environment face's
+/// plane), at most kMaxPatch corners; a larger overlap keeps the corners that support it in
+/// kMaxPatch evenly spread in-plane directions. Empty for other contact types.
+constexpr int kMaxPatch = 8;
+struct ContactPatch {
+  ContactPatch() { corners.fill(Vector3::Zero()); }  // Eigen leaves its vectors uninitialised
+  std::array<Vector3, kMaxPatch> corners;
+  int size = 0;
+};
+
 struct Contact {
   Feature f1;  ///< MO feature
   Feature f2;  ///< environment feature
@@ -63,6 +74,7 @@ struct Contact {
   double distance_m = 0.0;         ///< gap at classification (about epsilon)
   double misalignment_rad = 0.0;   ///< angular error removed (or to remove) by realignment
   Vector3 pivot_W = Vector3::Zero();  ///< nearest point on MO: the realignment pivot
+  ContactPatch patch_W;               ///< face/face: the contact polygon in W
 };
 
 /// Eq. 10: c_i = {f1, f2, p, n, e}, vectors in the global frame (here W). p runs from the slave
@@ -75,6 +87,9 @@ struct Constraint {
   Vector3 e_W = Vector3::Zero();
   ContactType type = ContactType::vertex_face;
   int object1 = -1, object2 = -1;  ///< bodies of f1 and f2
+  /// Face/face: the contact polygon's corners, from the wrist centre like p (a pivot out of a
+  /// plane contact turns about the polygon's edge on the side that lifts). Empty otherwise.
+  ContactPatch patch_EoP_W;
 };
 /// Eq. 11: the list of active constraints.
 using ConstraintSet = std::vector<Constraint>;

@@ -297,6 +297,41 @@ TEST(PivotSingle, PlaneContactKeepsOnlyTheRotationAboutN) {
   EXPECT_NEAR(point_motion(out, c.p_EoC_W).norm(), 0, 1e-15);
 }
 
+TEST(PivotSingle, ADecisiveTiltOfAPlaneContactTurnsAboutThePatchEdgeThatStaysDown) {
+  // §5.7 Figure 5: a 10 cm block lies face/face on the table (n = z), the wrist 0.15 m above
+  // the face's centre. Tilting it decisively about +y must turn it about the patch edge that
+  // stays down: about the centroid, +y moves the +x corners down (y x x = -z), so the pivot is
+  // the +x edge and every other corner lifts.
+  FilterParams fp;
+  Constraint c = constraint(Vector3::UnitZ(), Vector3(0, 0, -0.15), ContactType::face_face);
+  const double h = 0.05;
+  c.patch_EoP_W.size = 4;
+  c.patch_EoP_W.corners = {Vector3(-h, -h, -0.15), Vector3(h, -h, -0.15), Vector3(h, h, -0.15),
+                           Vector3(-h, h, -0.15), Vector3::Zero(), Vector3::Zero(), Vector3::Zero(),
+                           Vector3::Zero()};
+  const Matrix3 R = tangential_frame(c.p_EoC_W, c.n_W);
+  const double tilt = 0.01;  // > ξ = 3 mrad per step: decisive
+  const Displacement out = pivot_single(wrist_command_for(R.transpose() * (tilt * Vector3::UnitY()), c.p_EoC_W, c.n_W), c, fp);
+  EXPECT_NEAR(rotvec(out.r).dot(Vector3::UnitY()), tilt, 1e-5);
+  EXPECT_EQ(tilt_pivot(c, Vector3::UnitY()), Vector3(h, 0, -0.15));
+  for (int i = 0; i < 4; ++i) {
+    const Vector3& x = c.patch_EoP_W.corners[static_cast<std::size_t>(i)];
+    const Vector3 m = point_motion(out, x);
+    if (x.x() > 0) {
+      EXPECT_NEAR(m.norm(), 0, 1e-12) << "corner " << i << " of the pivot edge stays put";
+    } else {
+      EXPECT_NEAR(m.z(), 2 * h * std::sin(tilt), 1e-6) << "corner " << i << " lifts by the edge's lever";
+    }
+  }
+  // The other way the -x edge is the pivot; a rotation about n keeps the centroid.
+  EXPECT_EQ(tilt_pivot(c, -Vector3::UnitY()), Vector3(-h, 0, -0.15));
+  EXPECT_EQ(tilt_pivot(c, Vector3::UnitZ()), c.p_EoC_W);
+  // Without a patch (a contact built by hand) the seed's centroid rule holds.
+  c.patch_EoP_W.size = 0;
+  const Displacement centroid = pivot_single(wrist_command_for(R.transpose() * (tilt * Vector3::UnitY()), c.p_EoC_W, c.n_W), c, fp);
+  EXPECT_NEAR(point_motion(centroid, c.p_EoC_W).norm(), 0, 1e-15);
+}
+
 TEST(PivotTwo, KeepsOnlyTheRotationAboutTheSecondaryNormal) {
   FilterParams fp;
   // Table face/face (secondary) and a vertical wall edge against the wall (line primary, e || ns).
