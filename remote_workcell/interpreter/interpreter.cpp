@@ -42,8 +42,15 @@ std::array<double, 6> to_array(const geometry::Vector6& v) {
 }
 
 // Move/Pivot rotations arrive as Paul RPY (App. A.3); the controller takes rotation vectors.
-Vector3 rotation_vector_of_rpy(const Vector3& rpy) {
-  return geometry::rotation_vector(geometry::rpy_to_matrix(rpy));
+// An RPY angle the command leaves at 0 on a force-controlled axis stays 0: the conversion's
+// cross terms (about 1e-5 rad from 0.13 and 2e-4 rad on the other axes) are not a rotation the
+// command asked for, and the controller rejects any displacement on an F axis.
+Vector3 rotation_vector_of_rpy(const Vector3& rpy, const control::Selection& S) {
+  Vector3 r = geometry::rotation_vector(geometry::rpy_to_matrix(rpy));
+  for (int i = 0; i < 3; ++i) {
+    if (S.force[3 + i] && rpy(i) == 0.0) r(i) = 0.0;
+  }
+  return r;
 }
 
 std::string join(const std::vector<lang::Diagnostic>& diagnostics) {
@@ -253,7 +260,7 @@ std::optional<control::Primitive> Interpreter::primitive_for(const lang::Command
       p.kind = control::PrimitiveKind::kMove;
       // T6 turns about its own origin; the axes are the task frame's.
       p.X_WT.translation() = obs.X_WE.translation();
-      p.displacement_T << d.head<3>(), rotation_vector_of_rpy(d.tail<3>());
+      p.displacement_T << d.head<3>(), rotation_vector_of_rpy(d.tail<3>(), selection_);
       break;
     }
     case Op::kSlide: {
@@ -274,7 +281,7 @@ std::optional<control::Primitive> Interpreter::primitive_for(const lang::Command
       }
       p.kind = control::PrimitiveKind::kPivot;
       p.pivot_dim_m = resolve(c.args.at(2).scalars.at(0));
-      p.displacement_T << Vector3::Zero(), rotation_vector_of_rpy(*o);
+      p.displacement_T << Vector3::Zero(), rotation_vector_of_rpy(*o, selection_);
       break;
     }
     case Op::kGrasp:

@@ -74,6 +74,24 @@ TEST_F(InterpreterTest, ThePivotGuardTorqueIsLTimesFStick) {
   EXPECT_DOUBLE_EQ(out.primitive->pivot_dim_m, 0.04);
 }
 
+TEST_F(InterpreterTest, AnRpyAngleLeftAtZeroOnAForceAxisStaysZeroInTheRotationVector) {
+  // The generator's edge/face pivot: rx force-controlled, the rotation about the edge (ry) with
+  // a trace of rz. Converting RPY (0, 0.13, 2e-4) to a rotation vector gives rx ~ 1.3e-5 rad,
+  // which the controller would reject as a displacement on an F axis; the command asked none.
+  feed("Contact (edge, face)");
+  feed("AssignMode (P, P, F, F, P, P)");
+  feed("Force (<0, 0, -F_stick>, 0)");
+  feed("Pivot (edge, face; 0.17; <0, 0.13, 0.0002>)");
+  const auto out = interp_.advance(0.0, obs_, false);
+  ASSERT_TRUE(out.primitive.has_value());
+  EXPECT_EQ(out.primitive->displacement_T[3], 0.0);
+  const Vector3 r = geometry::rotation_vector(geometry::rpy_to_matrix(Vector3(0, 0.13, 0.0002)));
+  EXPECT_GT(std::abs(r.x()), 1e-6) << "the cross term this test is about";
+  EXPECT_DOUBLE_EQ(out.primitive->displacement_T[4], r.y());
+  EXPECT_DOUBLE_EQ(out.primitive->displacement_T[5], r.z());
+  EXPECT_EQ(out.statuses.back().state, State::kStarted) << out.statuses.back().termination;
+}
+
 TEST_F(InterpreterTest, AnInvalidCommandIsRejectedNamingTheProblemAndChangesNothing) {
   feed("AssignMode (P, P, F, F, P, P)");
   const auto s = feed("Slide (<0, 0.05, 0>)");
