@@ -203,6 +203,19 @@ void LiveSession::submit(cmdgen::GeneratedStream stream, double now_s) {
   streams_.push_back(std::move(stream));
 }
 
+void LiveSession::trace_contacts(double t_s, const world::StepResult& w) {
+  std::string now;
+  for (const auto& c : w.contacts) {
+    now += " " + world_->body_name(c.f1.object) + "/" + world_->body_name(c.f2.object) + ":" + world::to_string(c.type);
+  }
+  if (w.status == world::StepStatus::refused_unwanted_collision) now += " refused(" + w.blocking_1 + "/" + w.blocking_2 + ")";
+  if (now == traced_contacts_) return;
+  traced_contacts_ = now;
+  const Vector3 p = world_->X_WE().translation();
+  log::debug("t {:.3f} s, plan step {}, E at ({:.5f}, {:.5f}, {:.5f}): contacts{}", t_s, op_.current_step(), p.x(),
+             p.y(), p.z(), now.empty() ? " none" : now);
+}
+
 void LiveSession::cycle(double t_s) {
   // Sensed poses are applied where they cannot break a contact of the virtual tool.
   if (!pending_updates_.empty() && loop_->last_world().contacts.empty()) rebuild_world(world_->X_WE());
@@ -216,6 +229,7 @@ void LiveSession::cycle(double t_s) {
   if (refused && !refusing_) ++unwanted_collisions_;
   refusing_ = refused;
   max_penetration_m_ = std::max(max_penetration_m_, -w.min_distance_m);
+  trace_contacts(t_s, w);
 
   const Pose X_BW = X_WB_.inverse();
   cmdgen::Sample s;
@@ -311,6 +325,8 @@ void LiveSession::begin_recovery(const supervisor::RemoteError& e, double now_s,
     out.emplace_back(supervisor_.abort(now_s));
     return;
   }
+  log::info("remote error at seq {} ({}): {}; holding the operator, requesting the environment", e.seq, e.op,
+            e.reason);
   op_.hold();
   state_ = State::kAwaitingEnvironment;
   // The rollback needs the workcell's sensed environment (a failed guard senses nothing).
@@ -338,10 +354,13 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
     // modelled object into the surface it is pressed on.
     Pose X_WE = to_pose(error_->X_WE);
     if (const auto o = sensed_at_request_.find(held_); !held_.empty() && o != sensed_at_request_.end()) {
-      // Position only: the flange's orientation is kept (a tilt in the sensed pose would turn
-      // a face contact into an edge contact in the model).
-      X_WE.translation() = o->second.translation() - X_WE.linear() * X_EO_held_.translation();
+      // The whole sensed pose: the object may have turned in the grasp (a guarded edge pressed
+      // 4 mm past the model turns a block by ~0.01 rad), and the next pivot's landing is
+      // predicted from the object's tilt, not the flange's.
+      X_WE = o->second * X_EO_held_.inverse();
     }
+    log::debug("rollback to plan step {} (holding '{}'): E at ({:.5f}, {:.5f}, {:.5f})", k, held_,
+               X_WE.translation().x(), X_WE.translation().y(), X_WE.translation().z());
     rebuild_world(X_WE);
     // The sensed poses put the held object on (a few um into) the surface it rests on, and a
     // world step cannot stop a pair that starts overlapped from going deeper: move out first.

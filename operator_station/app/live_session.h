@@ -109,6 +109,8 @@ class LiveSession {
  private:
   enum class State { kRunning, kAwaitingEnvironment, kFinished };
   void cycle(double t_s);
+  /// Debug log of each change of the virtual contacts (or of a refusal).
+  void trace_contacts(double t_s, const world::StepResult& w);
   void submit(cmdgen::GeneratedStream stream, double now_s);
   void rebuild_world(const geometry::Pose& X_WE);
   /// Grasp and release change what the World holds (the object instead of the tool), so they
@@ -152,6 +154,7 @@ class LiveSession {
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed/dropped
   std::optional<std::string> failure_;
   std::uint64_t unwanted_collisions_ = 0;
+  std::string traced_contacts_;  // the last contacts trace_contacts logged
   bool refusing_ = false;
   double max_penetration_m_ = 0.0;
 };

@@ -1,5 +1,7 @@
 // teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
 //              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
+//              [--log-level debug]
+#include "common/log/log.h"
 #include "tools/run/run.h"
 #include "tools/teleprog/command_registry.h"
 
@@ -13,6 +15,7 @@ namespace {
 struct RunArgs {
   teleprog::run::RunOptions options;
   std::string report;
+  std::string log_level = "info";
 };
 
 void print_summary(const teleprog::station::RunReport& r) {
@@ -50,7 +53,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
+  run->add_option("--log-level", args->log_level,
+                  "trace, debug (in-process live runs: every contact change and rollback), info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   run->callback([args] {
+    teleprog::log::set_level(args->log_level);
     const auto report = teleprog::run::run_scenario(args->options);
     teleprog::station::write_report(args->report, report);
     print_summary(report);
