@@ -2,6 +2,7 @@
 
 #include "common/lang/printer.h"
 #include "common/lang/wire.h"
+#include "common/log/log.h"
 #include "common/robot/kinematics.h"
 #include "remote_workcell/sim/workcell_sim.h"
 
@@ -276,6 +277,36 @@ transport::EnvironmentUpdate WorkcellRunner::environment_update(const std::strin
   return update;
 }
 
+void WorkcellRunner::update_payload(const control::Report& report) {
+  if (report.termination != control::Termination::kCompleted) return;
+  if (report.kind == control::PrimitiveKind::kRelease) {
+    controller_->set_payload(0.0, geometry::Vector3::Zero());
+  } else if (report.kind == control::PrimitiveKind::kGrasp) {
+    // The grasped object's weight, compensated at every orientation from its mass and where it
+    // sits in the hand (its origin taken as the centre of mass: exact for boxes and symmetric
+    // parts). A real workcell would identify both from a static F/T reading after the lift.
+    const std::string name = sim_->gripper().grasped;
+    const auto o = sim_->object(name);
+    if (!o) return;
+    double mass_kg = 0.0;
+    for (const auto& t : scenario_.true_objects()) {
+      if (t.name == name) mass_kg = sim::sim_object(t).mass_kg;
+    }
+    controller_->set_payload(mass_kg, sim_->X_WS().inverse() * o->X_WO.translation());
+    log::debug("payload '{}': {:.3f} kg", name, mass_kg);
+  }
+}
+
+void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report) const {
+  std::string held;
+  const auto g = sim_->gripper();
+  if (!g.grasped.empty()) {
+    if (const auto o = sim_->object(g.grasped)) held = ", '" + g.grasped + "' at " + geometry::to_string(o->X_WO);
+  }
+  log::debug("t {:.3f} s: seq {} ends: {}; flange at {}{}", time_s(), seq, report.message,
+             geometry::to_string(sim_->X_WE()), held);
+}
+
 std::vector<Message> WorkcellRunner::step(double dt_s) {
   std::vector<Message> messages;
   const int steps = std::max(1, static_cast<int>(std::lround(dt_s / sim_->dt_s())));
@@ -285,6 +316,8 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
       running_primitive_ = false;
       const auto report = controller_->report();
       const std::uint64_t seq = interpreter_.executing_seq();
+      log_finish(seq, report);
+      update_payload(report);
       emit(interpreter_.finish(report, time_s(), obs), messages);
       if (report.termination == control::Termination::kGuard && obs.in_contact) {
         auto update = environment_update("contact", seq, true);
@@ -296,6 +329,9 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
     const bool start = out.primitive.has_value();
     emit(out, messages);
     if (start) {
+      log::debug("t {:.3f} s: seq {} starts a {} ({}), flange at {}", time_s(), interpreter_.executing_seq(),
+                 control::to_string(out.primitive->kind), out.primitive->selection.to_string(),
+                 geometry::to_string(sim_->X_WE()));
       controller_->start(*out.primitive, controller_input());
       running_primitive_ = true;  // a rejected start shows up as a finished kRejected report
     }

@@ -85,6 +85,10 @@ class WorkcellRunner {
 
  private:
   void record(const transport::CommandStatus& status, const lang::Command* command);
+  /// After a completed Grasp the controller compensates the object's weight; after a Release, not.
+  void update_payload(const control::Report& report);
+  /// Debug log of a finished primitive: its message, the flange and the held object.
+  void log_finish(std::uint64_t seq, const control::Report& report) const;
   void emit(const interpreter::Output& out, std::vector<transport::Message>& messages);
   transport::EnvironmentUpdate environment_update(const std::string& reason, std::uint64_t seq,
                                                   bool touched_only) const;

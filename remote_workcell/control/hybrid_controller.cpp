@@ -167,10 +167,29 @@ double HybridController::unexpected_force_N() const {
 
 Vector3 HybridController::p_WTo_now() const { return prim_.X_WT * Vector3(x_.head<3>()); }
 
+void HybridController::set_payload(double mass_kg, const Vector3& p_SoCm_S) {
+  if (!std::isfinite(mass_kg) || mass_kg < 0 || !p_SoCm_S.allFinite()) {
+    throw std::invalid_argument("set_payload: mass must be finite and >= 0 and the centre finite, got " +
+                                std::to_string(mass_kg) + " kg");
+  }
+  payload_mass_kg_ = mass_kg;
+  p_SoCm_S_ = mass_kg > 0 ? p_SoCm_S : Vector3::Zero();
+}
+
+Vector6 HybridController::payload_reading_S(const Joints& q) const {
+  Vector6 w = Vector6::Zero();
+  if (payload_mass_kg_ <= 0) return w;
+  const Matrix3 R_SW = (flange_in_world(q) * params_.X_ES).linear().transpose();
+  const Vector3 weight_S = R_SW * (payload_mass_kg_ * params_.gravity_W);
+  w.head<3>() = -weight_S;                       // the reading is minus the external wrench
+  w.tail<3>() = -p_SoCm_S_.cross(weight_S);
+  return w;
+}
+
 Vector6 HybridController::wrench_in_T(const ControllerInput& in) const {
   const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
   const Matrix3 R_TW = prim_.X_WT.linear().transpose();
-  const Vector6 F_S = in.F_S - bias_S_;
+  const Vector6 F_S = in.F_S - bias_S_ - payload_reading_S(in.q);
   const Vector3 f_W = X_WS.linear() * F_S.head<3>();
   const Vector3 t_W = X_WS.linear() * F_S.tail<3>() +
                       (X_WS.translation() - p_WTo_now()).cross(f_W);
@@ -338,7 +357,8 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
   };
 
   // Low-level safety: always active.
-  const Vector3 f_S = (in.F_S - bias_S_).head<3>(), t_S = (in.F_S - bias_S_).tail<3>();
+  const Vector6 F_S_contact = in.F_S - bias_S_ - payload_reading_S(in.q);
+  const Vector3 f_S = F_S_contact.head<3>(), t_S = F_S_contact.tail<3>();
   if (!reacting_) {
     std::string why;
     if (f_S.norm() > params_.max_force_N) {

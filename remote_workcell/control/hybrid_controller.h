@@ -105,6 +105,7 @@ struct ControllerParams {
   Vector3 wrist_stiffness_N_per_m{5000.0, 5000.0, 5000.0};
   Vector3 wrist_stiffness_Nm_per_rad{50.0, 50.0, 50.0};
   Pose X_ES = geometry::make_pose(geometry::Matrix3::Identity(), Vector3(0, 0, 0.05625));  ///< sensor in flange
+  Vector3 gravity_W{0.0, 0.0, -9.81};  ///< [m/s^2] for the payload compensation (set_payload)
   double force_time_constant_s = 0.05;    ///< tau_f of the admittance loop
   double max_force_speed_m_per_s = 0.05;  ///< speed limit of force-controlled axes
   double max_force_rot_speed_rad_per_s = 0.3;
@@ -167,6 +168,15 @@ class HybridController {
   /// weight does not count as contact force). Every later F_S is read as F_S - bias.
   void tare(const ControllerInput& in) { bias_S_ = in.F_S; }
   const Vector6& bias_S() const { return bias_S_; }
+  /// A held payload whose weight the F/T reading compensates at every orientation (a fixed tare
+  /// is only right at the orientation it was taken): mass [kg] and its centre of mass in the
+  /// sensor frame S [m]. mass 0 clears it. The reading's convention is the sensor's: minus the
+  /// external wrench on the tool, about S, in S axes. @throws std::invalid_argument on a
+  /// negative or non-finite value.
+  void set_payload(double mass_kg, const Vector3& p_SoCm_S);
+  double payload_mass_kg() const { return payload_mass_kg_; }
+  /// What the payload's weight adds to the reading at q (in S, about S).
+  Vector6 payload_reading_S(const Joints& q) const;
   /// Starts a primitive from the current commanded state. Returns "" when accepted, else why it
   /// was rejected (the report then holds kRejected); never throws.
   std::string start(const Primitive& primitive, const ControllerInput& in);
@@ -208,6 +218,8 @@ class HybridController {
   Vector6 x_ = Vector6::Zero();    // task coordinates of the commanded pose
   Vector6 x_start_ = Vector6::Zero();
   Vector6 bias_S_ = Vector6::Zero();
+  double payload_mass_kg_ = 0.0;
+  Vector3 p_SoCm_S_ = Vector3::Zero();
   Vector6 F_T_ = Vector6::Zero();
   Vector6 F_T_prev_ = Vector6::Zero();
   Vector6 F_start_ = Vector6::Zero();

@@ -154,6 +154,33 @@ TEST(HybridController, PlaneSlideTakesMomentsAboutTheTravellingContactPointAndKe
   EXPECT_LT(worst_tilt, 0.01);
 }
 
+TEST(HybridController, APayloadsWeightIsCompensatedAtEveryOrientation) {
+  // A 0.4 kg block held 0.15 m out along the flange axis: its weight reads about 3.9 N and, once
+  // tilted, a moment at the sensor. A fixed tare is right only where it was taken; the payload
+  // model removes the weight at any orientation.
+  const double mass = 0.4;
+  for (const double tilt : {0.0, -0.3}) {
+    Rig rig;
+    const Pose X_WE0 = geometry::make_pose(
+        Eigen::AngleAxisd(tilt, Vector3::UnitY()).toRotationMatrix() * down_at(work_point(0.1)).linear(),
+        work_point(0.1));
+    const Pose X_WO = geometry::make_pose(X_WE0.linear(), X_WE0 * Vector3(0, 0, 0.15));
+    rig.build({box("block", Vector3(0.04, 0.04, 0.04), X_WO, false, mass)}, ik(rig.model, X_WE0));
+    ASSERT_TRUE(rig.sim->attach("block"));
+    rig.settle(0.5);
+    const Vector6 raw = rig.ctl->wrench_T();
+    EXPECT_NEAR(raw.head<3>().norm(), mass * 9.81, 0.3) << "tilt " << tilt << ": the weight is read";
+    rig.ctl->set_payload(mass, rig.sim->X_WS().inverse() * rig.sim->object("block")->X_WO.translation());
+    rig.settle(0.2);
+    // What is left is the sensor's noise and the servo's residual motion: 0.15 N, 0.02 N m.
+    EXPECT_LT(rig.ctl->wrench_T().head<3>().norm(), 0.15) << "tilt " << tilt;
+    EXPECT_LT(rig.ctl->wrench_T().tail<3>().norm(), 0.02) << "tilt " << tilt;
+  }
+  Rig rig;
+  rig.build({}, ik(rig.model, down_at(work_point())));
+  EXPECT_THROW(rig.ctl->set_payload(-1.0, Vector3::Zero()), std::invalid_argument);
+}
+
 scenario::Scenario moved_block_scenario() {
   const std::string text = R"(
 robot: puma560.yaml
