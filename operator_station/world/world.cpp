@@ -3,7 +3,6 @@
 #include "operator_station/world/motion.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -273,16 +272,47 @@ const StepResult& World::evaluate() {
 double World::separate(double max_m) {
   if (!evaluate().penetration) return 0.0;
   const Pose X_WE0 = X_WE();
-  const std::array<Vector3, 6> directions = {Vector3::UnitZ(),  -Vector3::UnitZ(), Vector3::UnitX(),
-                                             -Vector3::UnitX(), Vector3::UnitY(),  -Vector3::UnitY()};
-  for (double d = 1e-5; d <= max_m * (1 + 1e-12); d *= 1.25) {
-    for (const Vector3& u : directions) {
-      Pose X = X_WE0;
-      X.translation() += d * u;
-      set_frame_pose(kEndEffector, X);
-      if (!evaluate().penetration) return d;
+  Vector3 moved = Vector3::Zero();
+  // One penetrating pair at a time, out along the face normal of either piece that needs the
+  // shortest translation (the separating-axis test on face normals, exact for touching boxes),
+  // to exactly epsilon: the pair is then in contact, not apart.
+  for (int iter = 0; iter < 16 && result_.penetration; ++iter) {
+    int worst = -1;
+    double worst_gap = kInf;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      const UnitState& st = state_now_[i];
+      if (!st.exact) continue;
+      const double gap = st.overlapping ? -kInf : st.d - thresholds_[i];
+      if (gap < -params_.penetration_tolerance_m && gap < worst_gap) worst_gap = gap, worst = static_cast<int>(i);
     }
+    if (worst < 0) break;
+    const Unit& u = units_[static_cast<std::size_t>(worst)];
+    const Polyhedron& A = engine_.shape(u.moving_shape);
+    const Polyhedron& B = engine_.shape(u.env_shape);
+    const Pose X_WA = piece_pose(u.moving_body, X0_), X_WB = piece_pose(u.env_body, X0_);
+    const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+    auto lowest = [](const Polyhedron& P, const Pose& X, const Vector3& n) {
+      double lo = kInf;
+      for (const Vector3& v : P.vertices()) lo = std::min(lo, n.dot(X * v));
+      return lo;
+    };
+    double best_t = kInf;
+    Vector3 best_u = Vector3::Zero();
+    auto consider = [&](const Vector3& n) {  // move A along n until it clears B by eps
+      const double t = -lowest(B, X_WB, -n) + eps - lowest(A, X_WA, n);
+      if (t < best_t) best_t = t, best_u = n;
+    };
+    for (const auto& f : B.faces()) consider(X_WB.linear() * f.normal_O);
+    for (const auto& f : A.faces()) consider(-(X_WA.linear() * f.normal_O));
+    if (!(best_t > 0) || best_t == kInf) break;
+    moved += (best_t + params_.penetration_tolerance_m) * best_u;
+    if (moved.norm() > max_m) break;
+    Pose X = X_WE0;
+    X.translation() += moved;
+    set_frame_pose(kEndEffector, X);
+    evaluate();
   }
+  if (!result_.penetration && moved.norm() <= max_m) return moved.norm();
   set_frame_pose(kEndEffector, X_WE0);
   evaluate();
   return -1.0;

@@ -106,12 +106,13 @@ class World {
   const StepResult& step(const geometry::Displacement& delta_E);
   /// Contacts at the current pose without moving (e.g. initial contacts).
   const StepResult& evaluate();
-  /// When a monitored pair is in penetration at the current pose (a pose placed from sensed
-  /// data, e.g. a rollback), moves E out by the shortest translation along +-x, +-y, +-z of W
-  /// that clears every pair, trying lengths from 10 um growing by 1.25x up to max_m. Steps that
-  /// start overlapped cannot stop a pair from going deeper, hence this. Returns the distance
-  /// moved [m] (0 when nothing penetrated), or a negative value when no such translation
-  /// within max_m exists (E is then left where it was).
+  /// When monitored pairs are in penetration at the current pose (closer than epsilon: a pose
+  /// placed from sensed data, e.g. a rollback, or an object attached where it touches), moves E
+  /// out pair by pair, each along the face normal (of either piece) needing the shortest
+  /// translation, to exactly epsilon, so that those pairs are then in contact. Steps that start
+  /// overlapped cannot stop a pair from going deeper, hence this. Returns the distance moved [m]
+  /// (0 when nothing penetrated), or a negative value when more than max_m would be needed or a
+  /// pair does not clear (E is then left where it was).
   double separate(double max_m);
 
   // ---- inspection ----

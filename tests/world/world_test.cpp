@@ -214,16 +214,33 @@ TEST(WorldSeparate, AHeldBlockPlacedSlightlyIntoTheTableIsMovedUpJustOutOfIt) {
   w.grasp("block");
   ASSERT_TRUE(w.evaluate().penetration);
   const double moved = w.separate(0.005);
-  // The shortest way out is up by the edge's depth plus epsilon, found on a 1.25x ladder of
-  // lengths (so within 25 % above it).
+  // The shortest way out is up (the table's face normal) by the edge's depth plus epsilon, so
+  // the edge is then in contact at epsilon (the penetration tolerance added: 1e-9 m).
   const double depth = 0.05 * (std::sin(0.01) + std::cos(0.01)) - 0.05;  // lowest edge below the top
-  EXPECT_GT(moved, depth);
-  EXPECT_LT(moved, 1.25 * (depth + w.params().epsilon_m) + 1e-9);
+  EXPECT_NEAR(moved, depth + w.params().epsilon_m, 2e-9);
   EXPECT_NEAR(w.X_WE().translation().z() - 0.05, moved, 1e-12);
   EXPECT_FALSE(w.evaluate().penetration);
-  EXPECT_GE(min_exact_distance(w), 0.0);
+  EXPECT_NEAR(min_exact_distance(w), w.params().epsilon_m, 2e-9);
+  ASSERT_EQ(w.evaluate().contacts.size(), 1u);
+  EXPECT_EQ(w.body_name(w.evaluate().contacts[0].f2.object), "table");
   // Now clear: nothing to do.
   EXPECT_EQ(w.separate(0.005), 0.0);
+}
+
+TEST(WorldSeparate, ABlockSensedTouchingTheTableAndTheWallEndsInContactWithBoth) {
+  // Sensed resting poses touch (d = 0 here; physics leaves a few um of overlap): attached as MO
+  // the block must be at epsilon from both supports, in contact with both (pushing needs them).
+  const Pose X0 = make({0.40, 0, 0.05});  // bottom on the table top, +x face on the wall (x = 0.45)
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  ASSERT_TRUE(w.evaluate().penetration);
+  const double eps = w.params().epsilon_m;
+  const double moved = w.separate(0.005);
+  EXPECT_NEAR(moved, std::sqrt(2.0) * eps, 1e-8);  // eps up and eps back from the wall
+  const StepResult& r = w.evaluate();
+  EXPECT_FALSE(r.penetration);
+  ASSERT_EQ(r.contacts.size(), 2u);
+  for (const auto& c : r.contacts) EXPECT_EQ(c.type, ContactType::face_face);
 }
 
 TEST(WorldSeparate, NoTranslationWithinTheLimitLeavesTheBlockWhereItWasAndSaysSo) {
