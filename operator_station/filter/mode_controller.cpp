@@ -1,6 +1,8 @@
 #include "operator_station/filter/mode_controller.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace teleprog::filter {
 
@@ -149,6 +151,15 @@ void ModeController::start_push(const Constraint& c) {
   input_.push.mu = mu;
   mode_ = Mode::push;
   emit(ControllerEventKind::push_started, c.object2);
+}
+
+void ModeController::resume_push(const PushState& state) {
+  if (!state.active || state.pushed_object < 0) {
+    throw std::invalid_argument("resume_push: the push state is not active (pushed_object " +
+                                std::to_string(state.pushed_object) + ")");
+  }
+  input_.push = state;
+  mode_ = Mode::push;
 }
 
 void ModeController::end_push() {

@@ -72,6 +72,10 @@ class ModeController {
 
   /// Forgets the contact history and returns to the free sub-mode (teleport, reset).
   void reset();
+  /// Continues pushing with `state` (its pushed_object a body index of the current world), e.g.
+  /// after the station rebuilt its world with the pushed object attached. @throws
+  /// std::invalid_argument when state is not active or names no object.
+  void resume_push(const PushState& state);
 
  private:
   void observe(const ConstraintSet& constraints);

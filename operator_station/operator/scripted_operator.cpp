@@ -135,11 +135,14 @@ const OperatorOutput& ScriptedOperator::step(const world::World& world, const wo
         st_ = StepState{};
         if (!done()) start_step(world, last, mode);
       } else if (r == 0) {
-        // A slide or pivot frozen by a new contact (or a contact mode lost and regained): the
-        // operator presses the mode button again.
+        // A slide or pivot frozen by a new contact (or a contact mode lost and regained), or a
+        // step with an in_mode frozen by a contact that appeared during it (e.g. the finger
+        // left touching a block that pushing released): the operator presses the mode button
+        // again.
         const Step& s = plan_.steps[static_cast<std::size_t>(current_)];
-        if ((s.action == Action::slide || s.action == Action::pivot) && mode != *s.mode &&
-            !last.constraints.empty()) {
+        const bool contact_step = s.action == Action::slide || s.action == Action::pivot;
+        const bool frozen_in_mode = s.mode && s.action != Action::mode && mode == filter::Mode::freeze;
+        if ((contact_step || frozen_in_mode) && mode != *s.mode && !last.constraints.empty()) {
           out_.events.push_back({});
           out_.events.back().kind = EventKind::select_mode;
           out_.events.back().mode = *s.mode;

@@ -120,5 +120,32 @@ TEST(ModeController, ADecisivePushEntersPushingAndADecisivePullLeavesIt) {
   EXPECT_FALSE(mc.push().active);
 }
 
+TEST(ModeController, PushingResumesInAFreshControllerWithTheCarriedState) {
+  // The live station rebuilds its world (and loop) when pushing starts; the new controller
+  // continues the push with the old state and the object's new body index.
+  ModeController mc;
+  PushState state;
+  state.active = true;
+  state.pushed_object = 7;
+  state.n_p_W = -Vector3::UnitX();
+  state.mu = 0.3;
+  mc.resume_push(state);
+  EXPECT_EQ(mc.mode(), Mode::push);
+  const ConstraintSet support = {contact_with(1, Vector3::UnitZ())};
+  const FilterOutput& p = mc.step({Vector3(1e-3, 0, -1e-4), Vector3::Zero()}, Pose::Identity(), support);
+  EXPECT_EQ(mc.mode(), Mode::push);
+  EXPECT_NEAR((p.filtered.t - Vector3(1e-3, 0, 0)).norm(), 0, 1e-15);
+  mc.step({Vector3(-2e-3, 0, 0), Vector3::Zero()}, Pose::Identity(), support);
+  ASSERT_TRUE(has(mc.events(), ControllerEventKind::push_ended));
+  EXPECT_EQ(mc.events().back().object, 7);
+  PushState inactive;
+  try {
+    mc.resume_push(inactive);
+    FAIL() << "an inactive push state was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "resume_push: the push state is not active (pushed_object -1)");
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::filter
