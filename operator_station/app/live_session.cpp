@@ -16,6 +16,9 @@
 namespace teleprog::station {
 namespace {
 
+// Farthest the virtual tool is moved out of a penetration left by sensed poses [m].
+constexpr double kMaxSeparation_m = 0.005;
+
 using geometry::Pose;
 using geometry::Vector3;
 
@@ -134,30 +137,76 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
 }
 
 void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
+  // What rides on E as MO: the grasped object, else the pushed one (§6.4: rigidly attached
+  // while pushing), else the tool itself.
+  const std::string& attached = !held_.empty() ? held_ : pushed_;
+  const Pose& X_EO_attached = !held_.empty() ? X_EO_held_ : X_EO_pushed_;
   for (auto it = pending_updates_.begin(); it != pending_updates_.end(); it = pending_updates_.erase(it)) {
-    if (it->first == held_) continue;  // a held object moves with E (its grasp is not re-sensed)
+    if (it->first == attached) continue;  // it moves with E (its grasp is not re-sensed)
     for (auto& o : scene_.objects) {
       if (o.name == it->first) o.X_WO = it->second;
     }
   }
   world::Scene scene = scene_;
   const world::Object tool = tool_object(gripper_opening_m_, X_WE);
-  if (held_.empty()) scene.objects.push_back(tool);
+  if (attached.empty()) scene.objects.push_back(tool);
   for (auto& o : scene.objects) {
-    if (o.name == held_) o.X_WO = X_WE * X_EO_held_;
+    if (o.name == attached) o.X_WO = X_WE * X_EO_attached;
   }
   loop_.reset();  // it refers to the old world
   world_ = std::make_unique<world::World>(std::move(scene), config_.world, X_WE);
-  if (held_.empty()) {
+  if (attached.empty()) {
     world_->grasp(kToolName);
   } else {
-    // The fingers ride on E around the held object; they must not touch the environment
-    // (default monitoring: unwanted), the held object's contacts are the wanted ones.
+    // The fingers ride on E by the attached object; they must not touch the environment
+    // (default monitoring: unwanted), the attached object's contacts are the wanted ones.
     world_->add_moving_body(kToolName, world::World::kEndEffector, X_WE.inverse() * tool.X_WO,
                             tool.pieces);
-    world_->grasp(held_);
+    world_->grasp(attached);
   }
   loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);
+}
+
+void LiveSession::begin_push(const world::StepResult& before) {
+  // The station loop could not attach the pushed object (the World holds the tool): rebuild the
+  // World with it attached and the tool riding on E, and carry the push state over.
+  filter::PushState push = loop_->modes().push();
+  if (!push.active || push.pushed_object < 0) return;
+  const std::string name = world_->body_name(push.pushed_object);
+  const Pose X_WE = world_->X_WE();
+  // The pushing contact (tool on the object), kept in E for the generator's pushing frame.
+  Vector3 p_W = Vector3::Zero();
+  int n = 0;
+  for (const auto& c : before.constraints) {
+    if (c.object2 == push.pushed_object) p_W += X_WE.translation() + c.p_EoC_W, ++n;
+  }
+  if (n == 0) return;
+  p_EoP_E_ = X_WE.inverse() * Vector3(p_W / n);
+  pushed_ = name;
+  X_EO_pushed_ = X_WE.inverse() * world_->body_pose(push.pushed_object);
+  moved_from_seq_[pushed_] = next_seq();
+  rebuild_world(X_WE);
+  // A sensed resting pose touches its supports (d ~ 0): out to epsilon, where they are contacts.
+  if (world_->separate(kMaxSeparation_m) < 0) {
+    log::warn("pushing '{}': it stays in penetration (no way out within {} m)", name, kMaxSeparation_m);
+  }
+  loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);  // sees the new pose
+  push.pushed_object = world_->find_body(name);
+  loop_->modes().resume_push(push);
+  log::debug("pushing '{}' (attached to E): {} contacts", name, world_->evaluate().contacts.size());
+}
+
+void LiveSession::end_push() {
+  // The station loop released the pushed object on a decisive pull (before that cycle's
+  // motion): it stays where the World left it.
+  const int b = world_->find_body(pushed_);
+  const Pose X_WO = b >= 0 ? world_->body_pose(b) : world_->X_WE() * X_EO_pushed_;
+  for (auto& o : scene_.objects) {
+    if (o.name == pushed_) o.X_WO = X_WO;
+  }
+  log::debug("pushing '{}' ended", pushed_);
+  pushed_.clear();
+  rebuild_world(world_->X_WE());
 }
 
 void LiveSession::apply_events(const scripted::OperatorOutput& out) {
@@ -168,6 +217,7 @@ void LiveSession::apply_events(const scripted::OperatorOutput& out) {
       if (b < 0) throw std::logic_error("grasp of '" + e.object + "', which check_plan accepted, is not in the world");
       held_ = e.object;
       X_EO_held_ = world_->X_WE().inverse() * world_->body_pose(b);
+      moved_from_seq_[held_] = next_seq();
       rebuild_world(world_->X_WE());
     } else if (e.kind == scripted::EventKind::release) {
       if (held_.empty()) continue;
@@ -193,8 +243,12 @@ int LiveSession::step_at(double t_s) const {
   return step;
 }
 
+std::uint64_t LiveSession::next_seq() const {
+  return supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+}
+
 void LiveSession::submit(cmdgen::GeneratedStream stream, double now_s) {
-  const std::uint64_t first_seq = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+  const std::uint64_t first_seq = next_seq();
   const std::uint64_t id = supervisor_.submit(stream.commands, now_s);
   if (id != 0) {
     stream_step_[id] = step_at(stream.t_end_s);
@@ -206,7 +260,8 @@ void LiveSession::submit(cmdgen::GeneratedStream stream, double now_s) {
 void LiveSession::trace_contacts(double t_s, const world::StepResult& w) {
   std::string now;
   for (const auto& c : w.contacts) {
-    now += " " + world_->body_name(c.f1.object) + "/" + world_->body_name(c.f2.object) + ":" + world::to_string(c.type);
+    now += " " + world_->body_name(c.f1.object) + "/" + world_->body_name(c.f2.object) + ":" + world::to_string(c.type) +
+           fmt::format(" n ({:.2f}, {:.2f}, {:.2f})", c.n_W.x(), c.n_W.y(), c.n_W.z());
   }
   if (w.status == world::StepStatus::refused_unwanted_collision) now += " refused(" + w.blocking_1 + "/" + w.blocking_2 + ")";
   if (now == traced_contacts_) return;
@@ -223,7 +278,10 @@ void LiveSession::cycle(double t_s) {
   const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
   held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
   apply_events(out);
+  const world::StepResult before = loop_->last_world();
   const master::LoopStep& ls = loop_->step(out.sample);
+  if (ls.push_attach_failed && held_.empty() && pushed_.empty()) begin_push(before);
+  if (!pushed_.empty() && world_->held().empty()) end_push();
   const world::StepResult& w = loop_->last_world();
   const bool refused = w.status == world::StepStatus::refused_unwanted_collision;
   if (refused && !refusing_) ++unwanted_collisions_;
@@ -238,18 +296,9 @@ void LiveSession::cycle(double t_s) {
   s.mode = motion_mode(ls.mode);
   s.contacts.reserve(w.contacts.size());
   for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
-  if (s.mode == cmdgen::MotionMode::kPush) {
+  if (s.mode == cmdgen::MotionMode::kPush && !pushed_.empty()) {
     const filter::PushState& push = loop_->modes().push();
-    Vector3 p = Vector3::Zero();
-    int n = 0;
-    for (const auto& c : w.constraints) {
-      if (c.object2 == push.pushed_object) {
-        p += world_->X_WE().translation() + c.p_EoC_W;
-        ++n;
-      }
-    }
-    if (n > 0) p /= n;
-    s.push = cmdgen::PushContact{X_BW * p, X_BW.linear() * push.n_p_W};
+    s.push = cmdgen::PushContact{X_BW * (world_->X_WE() * p_EoP_E_), X_BW.linear() * push.n_p_W};
   }
   for (const auto& e : out.events) {
     if (e.kind == scripted::EventKind::grasp) {
@@ -340,7 +389,6 @@ void LiveSession::begin_recovery(const supervisor::RemoteError& e, double now_s,
 }
 
 void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>& out) {
-  constexpr double kMaxSeparation_m = 0.005;
   // Roll the virtual world back to the workcell's state: E where the remote reported it, the
   // model at the sensed poses, the hand holding what it held when the failed step began.
   const auto it = stream_step_.find(error_->stream_id);
@@ -349,6 +397,7 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
   // where it was; rolling back past a release puts it in the hand again.)
   auto roll_back_to = [&](int k) {
     if (const auto h = held_at_step_.find(k); h != held_at_step_.end()) std::tie(held_, X_EO_held_) = h->second;
+    pushed_.clear();  // the push restarts from its approach (the object at its sensed pose)
     // Holding an object, the hand goes where the object was sensed: the reported flange is
     // behind the compliant wrist, whose deflection under a preload (mm at 10 N) would put the
     // modelled object into the surface it is pressed on.
@@ -359,8 +408,8 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
       // predicted from the object's tilt, not the flange's.
       X_WE = o->second * X_EO_held_.inverse();
     }
-    log::debug("rollback to plan step {} (holding '{}'): E at ({:.5f}, {:.5f}, {:.5f})", k, held_,
-               X_WE.translation().x(), X_WE.translation().y(), X_WE.translation().z());
+    log::debug("rollback to plan step {} (holding '{}'): E at {}", k, held_, geometry::to_string(X_WE));
+    for (const auto& [name, X] : sensed_at_request_) log::debug("  sensed '{}' at {}", name, geometry::to_string(X));
     rebuild_world(X_WE);
     // The sensed poses put the held object on (a few um into) the surface it rests on, and a
     // world step cannot stop a pair that starts overlapped from going deeper: move out first.
@@ -400,9 +449,16 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
 
 void LiveSession::on_message(const transport::Message& message, double now_s) {
   if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
+    const bool current = u->reason == "request";  // sensed now, on the station's request
     for (const auto& o : u->objects) {
       const world::Object* modelled = scene_.find(o.name);
       if (modelled == nullptr) continue;  // not in the model (the model gains no objects here)
+      // An object the operator has moved since (grasped or pushed) was sensed where it no longer
+      // is in the model: the remote has not run those commands yet when it sensed.
+      if (const auto m = moved_from_seq_.find(o.name);
+          !current && m != moved_from_seq_.end() && u->related_seq < m->second) {
+        continue;
+      }
       const Pose X_WO = to_pose(o.X_WO);
       const double moved_m = (X_WO.translation() - modelled->X_WO.translation()).norm();
       const double turned_rad = Eigen::AngleAxisd(modelled->X_WO.linear().transpose() * X_WO.linear()).angle();

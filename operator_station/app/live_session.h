@@ -111,6 +111,12 @@ class LiveSession {
   void cycle(double t_s);
   /// Debug log of each change of the virtual contacts (or of a refusal).
   void trace_contacts(double t_s, const world::StepResult& w);
+  /// Pushing in a live session: the World is rebuilt with the pushed object attached to E (the
+  /// tool riding on E) when pushing starts, and without it when a decisive pull ends it.
+  void begin_push(const world::StepResult& before);
+  void end_push();
+  /// The seq the next submitted command will get.
+  std::uint64_t next_seq() const;
   void submit(cmdgen::GeneratedStream stream, double now_s);
   void rebuild_world(const geometry::Pose& X_WE);
   /// Grasp and release change what the World holds (the object instead of the tool), so they
@@ -126,6 +132,12 @@ class LiveSession {
   world::Scene scene_;  // the model without the tool (poses updated by the remote's sensing)
   std::string held_;    // the grasped scene object ("": the World holds the tool)
   geometry::Pose X_EO_held_ = geometry::Pose::Identity();  // its pose in E while held
+  // Per object the first seq sent after the operator last grasped or pushed it: an environment
+  // update sensed before that command (related_seq below it) is stale for the object.
+  std::map<std::string, std::uint64_t> moved_from_seq_;
+  std::string pushed_;  // the object attached to E while pushing (§6.4), "" otherwise
+  geometry::Pose X_EO_pushed_ = geometry::Pose::Identity();
+  geometry::Vector3 p_EoP_E_ = geometry::Vector3::Zero();  // the pushing contact point, in E
   // What was held at the start of each plan step: a rollback to step k restores it (the remote
   // never ran the grasp or release the operator made after the failed command).
   std::map<int, std::pair<std::string, geometry::Pose>> held_at_step_;

@@ -277,5 +277,25 @@ TEST(LiveScenarios, CornerSlideMeetsTheSensedWallAndLeavesTheBlockInTheTrueCorne
   }
 }
 
+TEST(LiveScenarios, PushAlongWallPushesTheTrueBlockEightCentimetresAlongTheWall) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/push_along_wall.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
+    const auto& block = final_error(r, "block");
+    ASSERT_EQ(block.object, "block") << link;
+    // From its true x = 0.668 pushed 8 cm (3 mm: the finger's lag and the release), still by the
+    // wall (centre 0.025 from its face at y = -0.20; 1 mm for the wall's friction turning it a
+    // little), on the table; the model within 3 mm of it.
+    EXPECT_NEAR(block.true_xyz_m[0], 0.668 + 0.08, 0.003) << link;
+    EXPECT_NEAR(block.true_xyz_m[1], -0.175, 0.001) << link;
+    EXPECT_NEAR(block.true_xyz_m[2], 0.095, 0.0005) << link;
+    EXPECT_LT(block.position_error_m, 0.003) << link;
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::run
