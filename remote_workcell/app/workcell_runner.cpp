@@ -303,8 +303,11 @@ void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report
   if (!g.grasped.empty()) {
     if (const auto o = sim_->object(g.grasped)) held = ", '" + g.grasped + "' at " + geometry::to_string(o->X_WO);
   }
-  log::debug("t {:.3f} s: seq {} ends: {}; flange at {}{}", time_s(), seq, report.message,
-             geometry::to_string(sim_->X_WE()), held);
+  std::string touching;
+  for (const auto& c : sim_->contacts()) touching += " " + c.a + "/" + c.b + fmt::format(" {:.1f} N", c.normal_force_N);
+  log::debug("t {:.3f} s: seq {} ends: {}; flange at {}{}; F_T {}; contacts{}", time_s(), seq, report.message,
+             geometry::to_string(sim_->X_WE()), held, fmt::format("{:.2f} {:.2f} {:.2f} {:.3f} {:.3f} {:.3f}", report.final_F_T(0), report.final_F_T(1), report.final_F_T(2), report.final_F_T(3), report.final_F_T(4), report.final_F_T(5)),
+             touching.empty() ? " none" : touching);
 }
 
 std::vector<Message> WorkcellRunner::step(double dt_s) {

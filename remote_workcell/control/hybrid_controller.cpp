@@ -165,7 +165,15 @@ double HybridController::unexpected_force_N() const {
   return std::max(f.norm() - f0_norm, across.norm());
 }
 
-Vector3 HybridController::p_WTo_now() const { return prim_.X_WT * Vector3(x_.head<3>()); }
+Vector3 HybridController::p_WTo_now() const {
+  // Only the commanded (P-axis) translation carries the contact point along: compliance on an F
+  // axis presses into the surface, and the contact point stays on it (a pivot's edge stays put).
+  Vector3 t = x_.head<3>();
+  for (int i = 0; i < 3; ++i) {
+    if (prim_.selection.force[i]) t(i) = 0.0;
+  }
+  return prim_.X_WT * t;
+}
 
 void HybridController::set_payload(double mass_kg, const Vector3& p_SoCm_S) {
   if (!std::isfinite(mass_kg) || mass_kg < 0 || !p_SoCm_S.allFinite()) {

@@ -198,9 +198,9 @@ class HybridController {
   void cartesian_update(const ControllerInput& in, double dt);
   bool track(const Pose& X_WE_target, double dt, std::string* why);
   Vector6 wrench_in_T(const ControllerInput& in) const;
-  /// The task frame's origin now: X_WT's origin carried along by the commanded translation, so
-  /// that moments are taken about the point that slides with the hand (the contact point of a
-  /// slide), not about where the slide began.
+  /// The task frame's origin now: X_WT's origin carried along by the commanded translation on
+  /// the position-controlled axes, so that moments are taken about the point that slides with
+  /// the hand (the contact point of a slide), not about where the slide began.
   Vector3 p_WTo_now() const;
   double unexpected_force_N() const;
 
