@@ -63,6 +63,24 @@ TEST(SceneLoad, TheExampleScenarioLoadsTableWallAndBlock) {
   EXPECT_EQ(w.body_name(r.contacts[0].f2.object), "table");
 }
 
+TEST(SceneLoad, TheSchemasBracketExampleLoadsAConcaveObjMeshWithItsConvexPieces) {
+  const Scene s =
+      load_scene_file(std::string(TELEPROG_SOURCE_DIR) + "/scenarios/examples/bracket_example.yaml");
+  const Object* bracket = s.find("bracket");
+  ASSERT_NE(bracket, nullptr);
+  // The L outline extruded 20 mm: 12 vertices, 18 edges, 8 faces (two concave hexagons); the
+  // inner corner's edge is concave, so the shape is not convex.
+  EXPECT_EQ(bracket->shape.vertices().size(), 12u);
+  EXPECT_EQ(bracket->shape.edges().size(), 18u);
+  EXPECT_EQ(bracket->shape.faces().size(), 8u);
+  EXPECT_FALSE(bracket->shape.is_convex());
+  EXPECT_EQ(bracket->pieces.size(), 2u);
+  // Millimetres scaled to metres: the upright's top at 0.1 m.
+  double top = 0;
+  for (const auto& v : bracket->shape.vertices()) top = std::max(top, v.z());
+  EXPECT_NEAR(top, 0.1, 1e-12);
+}
+
 TEST(SceneLoad, AnInlineMeshWithOutwardFacesLoads) {
   const Scene s = load_text(mesh_object(kCubeFaces));
   EXPECT_EQ(s.objects[0].shape.faces().size(), 6u);
