@@ -447,7 +447,7 @@ RobotSection parse_robot_section(const config::Node& robot, const std::string& b
 
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir) {
   root.check_keys({"name", "description", "robot", "scene", "truth", "workcell", "task", "plan",
-                   "success"});
+                   "station", "success"});
   Scenario s;
   s.source = root.file();
   s.base_dir = base_dir;
@@ -495,6 +495,7 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
   s.robot = parse_robot_section(robot, base_dir, s.workcell.gripper.max_opening_m);
   if (root.has("task")) s.task = root["task"];
   if (root.has("plan")) s.plan = root["plan"];
+  if (root.has("station")) s.station = root["station"];
   return s;
 }
 

@@ -20,7 +20,7 @@
 //       absent: [name, ...]
 //     workcell: {forces_N: {...}, safety: {...}, wrist: {...}, sensor: {...}, gripper: {...},
 //                rates_hz: {...}, tolerances: {...}}
-//     task: ...   plan: ...                      # raw
+//     task: ...   plan: ...   station: ...       # raw
 
 #include "common/config/config.h"
 #include "common/robot/robot_model.h"
@@ -194,6 +194,7 @@ struct Scenario {
   WorkcellParams workcell;
   std::optional<config::Node> task;  ///< raw, for the interpreter / supervisor
   std::optional<config::Node> plan;  ///< raw, for scripted runs
+  std::optional<config::Node> station;  ///< raw, the station loop's parameters (master/loop_config.h)
 
   const Object* find(const std::string& name) const;
   /// The objects as they really are at the remote site: model poses with truth offsets applied,

@@ -3,6 +3,7 @@
 #include "common/log/log.h"
 #include "common/robot/geometry.h"
 #include "common/robot/kinematics.h"
+#include "operator_station/master/loop_config.h"
 #include "operator_station/operator/plan.h"
 #include "operator_station/world/scene.h"
 
@@ -71,7 +72,8 @@ master::LoopParams loop_params_for(const scenario::Scenario& s, double loop_rate
   // reindex) and a wide twist range.
   p.device.half_extents_m = Vector3(0.6, 0.6, 0.6);
   p.device.max_twist_rad = 2.0;
-  return p;
+  // The scenario's station: section (docs/station_params.md) overrides any of these.
+  return s.station ? master::load_loop_params(*s.station, p) : p;
 }
 
 world::Scene scene_of(const scenario::Scenario& s) {

@@ -7,7 +7,8 @@ tp_gtest(tp_filter_tests
 if(TARGET tp_master)
   tp_gtest(tp_master_tests
     SOURCES master_input_test.cpp device_test.cpp haptics_test.cpp station_loop_test.cpp
-    DEPS tp_master tp_filter tp_world tp_geometry
+            loop_config_test.cpp
+    DEPS tp_master tp_filter tp_world tp_geometry tp_config
     LABELS unit)
   tp_benchmark(tp_station_bench SOURCES station_bench.cpp DEPS tp_master tp_filter tp_world tp_geometry)
 endif()
