@@ -337,6 +337,11 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
       Vector3 centroid;
       if (overlap_centroid(subject, clip, n2, centroid, &c.patch_W)) {
         c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
+        // The polygon on MO's face, like the contact point (it was clipped on the environment's).
+        for (int i = 0; i < c.patch_W.size; ++i) {
+          Vector3& q = c.patch_W.corners[static_cast<std::size_t>(i)];
+          q += n2 * n2.dot(c.c1_W - q);
+        }
       }
     }
   } else if (c.type == ContactType::edge_edge_parallel) {

@@ -136,6 +136,36 @@ TEST(SurfaceTensionInTheWorld, SmallPullsKeepTheTableContactAndADecisivePullBrea
   EXPECT_EQ(s.mc.mode(), Mode::free_general);
 }
 
+TEST(TumbleInTheWorld, ADecisiveTiltInPivotModeTipsTheCubeOntoAnEdgeWithoutPenetration) {
+  // §5.7 Figure 5-c/d: the cube lies face/face on the table; in pivot mode the operator turns
+  // the wrist about +x at 0.02 rad per step (a decisive rotation: above ξ and above the world's
+  // 0.01 rad upgrade tolerance), moving it rigidly about the contact point as the scripted
+  // operator does. The filter turns the cube about its -y bottom edge, the face lifts and the
+  // contact becomes edge/face; every step stays at or above epsilon.
+  CornerSceneOptions o;
+  o.box_center_W = Vector3(0, 0, 0.0502);
+  Station s(o);
+  s.run_until({Vector3(0, 0, -1e-4), Vector3::Zero()}, [&] { return s.touches("table"); }, 50);
+  ASSERT_TRUE(s.touches("table"));
+  ASSERT_EQ(s.last->contacts.at(0).type, ContactType::face_face);
+  s.mc.select(Mode::pivot);
+  const Vector3 w_W(0.02, 0, 0);
+  for (int k = 0; k < 5; ++k) {
+    const Vector3 p_CE_W = -s.constraints.at(0).p_EoC_W;  // from the contact point to the wrist
+    s.step({w_W.cross(p_CE_W), w_W});  // E is aligned with W in this scene
+    expect_world_safe(s.w, *s.last, k);
+  }
+  ASSERT_EQ(s.last->contacts.size(), 1u);
+  EXPECT_EQ(s.last->contacts[0].type, ContactType::edge_face);
+  // Turned about x by about 5 x 0.02 rad (the first step may be cut at the face's lift-off).
+  const Eigen::AngleAxisd turned(s.w.X_WE().linear());
+  EXPECT_GT(turned.angle(), 0.06);
+  EXPECT_NEAR(std::abs(turned.axis().x()), 1.0, 1e-6);
+  // The edge that stayed down is the -y bottom edge (y = -0.05), still on the table.
+  EXPECT_NEAR(s.last->contacts[0].p_W.y(), -0.05, 1e-3);
+  EXPECT_NEAR(s.last->contacts[0].p_W.z(), s.w.params().epsilon_m, 1e-6);
+}
+
 TEST(ScriptedSequence, ApproachFreezeSlideCornerPivotAlignAndBreakFree) {
   CornerSceneOptions o;
   o.yaw_rad = 10 * M_PI / 180;  // a vertical edge meets the wall first
