@@ -45,6 +45,23 @@ bool contains(const std::vector<ContactKey>& sorted, const ContactKey& k) {
   return std::binary_search(sorted.begin(), sorted.end(), k);
 }
 
+// The stream tilts a face/face contact onto an edge or vertex of the same pair (the face is
+// no longer in contact at the end).
+bool is_tilt_off(const std::vector<world::Contact>& start, const world::Contact& landing,
+                 const std::vector<world::Contact>& end) {
+  if (landing.type == world::ContactType::face_face) return false;
+  const auto same_pair = [&](const world::Contact& c) {
+    return c.f1.object == landing.f1.object && c.f2.object == landing.f2.object;
+  };
+  const bool was_face = std::any_of(start.begin(), start.end(), [&](const world::Contact& c) {
+    return same_pair(c) && c.type == world::ContactType::face_face;
+  });
+  const bool still_face = std::any_of(end.begin(), end.end(), [&](const world::Contact& c) {
+    return same_pair(c) && c.type == world::ContactType::face_face;
+  });
+  return was_face && !still_face;
+}
+
 // First contact of `contacts` whose key is not in `old_keys` (by key order: deterministic).
 const world::Contact* first_added(const std::vector<world::Contact>& contacts,
                                   const std::vector<ContactKey>& old_keys) {
@@ -311,7 +328,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   const Sample& st = buffer_[state_index_];
   // The contact geometry at the start of the stream: the shared first sample when it is in the
   // same contact state (the frame is where the motion starts), else the state sample.
-  const std::vector<world::Contact>& contacts =
+  const std::vector<world::Contact>& start_contacts =
       keys_of(buffer_.front().contacts) == open_keys_ ? buffer_.front().contacts : st.contacts;
   const Sample& last = buffer_.back();
 
@@ -319,7 +336,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   std::array<bool, 6> dof{true, true, true, true, true, true};  // tunnel-filter DOF in T
   if (st.mode == MotionMode::kFreeze) {
     kind = Kind::kNone;
-  } else if (contacts.empty()) {
+  } else if (start_contacts.empty()) {
     kind = Kind::kFreeMove;
     if (st.mode == MotionMode::kFreeFrozenOrientation) dof = {true, true, true, false, false, false};
     if (st.mode == MotionMode::kFreeFrozenPosition) dof = {false, false, false, true, true, true};
@@ -338,6 +355,17 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   // aligns n_y with it (§8.4.2: the x axis of the task frame is the torque axis).
   const world::Contact* landing =
       transition == Transition::kInto ? first_added(last.contacts, open_keys_) : nullptr;
+  // Tilting out of a face/face contact onto one of its edges or corners (§5.7, Figure 5-d/e):
+  // the new contact lies in the old face, so the stream is the start of a pivot about it. Its
+  // frame, compliance and carried rotation are the new contact's (about the old face's centroid
+  // the remote would press half the face into the surface), and nothing lands: no guard.
+  std::vector<world::Contact> tilt_contacts;
+  if (pivoting && landing && is_tilt_off(start_contacts, *landing, last.contacts)) {
+    tilt_contacts.push_back(*landing);
+    landing = nullptr;
+    transition = Transition::kNone;
+  }
+  const std::vector<world::Contact>& contacts = tilt_contacts.empty() ? start_contacts : tilt_contacts;
   const int primary = primary_contact(contacts, pivoting, last_primary_);
   const world::Contact* prim =
       primary >= 0 ? &contacts[static_cast<std::size_t>(primary)] : nullptr;

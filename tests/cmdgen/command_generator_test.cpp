@@ -131,6 +131,47 @@ TEST(SeedExamples, VertexFaceToEdgeFacePivotGivesTheSection842Commands) {
   expect_valid(streams);
 }
 
+TEST(ContactChanges, TiltingAFaceOntoOneOfItsEdgesPivotsAboutThatEdgeWithoutAGuard) {
+  // §5.7 Figure 5-d/e: a 5 cm block lies face/face on the table (bottom centre at the origin,
+  // the wrist 0.17 m above); the operator tips it about its -y bottom edge (rotation about +x).
+  // The stream ends in the edge/face contact: it is the start of a pivot about that edge, so the
+  // frame sits on the edge, the compliance is the edge/face one and nothing is guarded (no
+  // contact lands; about the face's centroid the remote would press half the face in).
+  const Vector3 q(0, -0.025, 0);  // the edge's centroid
+  const Vector3 p_qE(0, 0.025, 0.17);
+  std::vector<Sample> h;
+  for (int i = 0; i <= 10; ++i) {
+    const double phi = 0.05 * i / 10.0;
+    const Matrix3 R = rot_x(phi);
+    std::vector<world::Contact> contacts;
+    if (i < 10) {
+      contacts.push_back(make_contact(FeatureType::face, 0, FeatureType::face, 0, ContactType::face_face,
+                                      Vector3::Zero(), Vector3::UnitZ()));
+    } else {
+      contacts.push_back(make_contact(FeatureType::edge, 1, FeatureType::face, 0, ContactType::edge_face, q,
+                                      Vector3::UnitZ(), Vector3::UnitX()));
+    }
+    h.push_back(make_sample(i / kRate, geometry::make_pose(R, q + R * p_qE), MotionMode::kPivot, contacts));
+  }
+  CommandGenerator gen;
+  const auto streams = run(gen, h);
+  ASSERT_EQ(streams.size(), 1u);
+  // The §8.2 edge/face frame {q; e x n, e, n} with e = x: the tilt about +x is a rotation about
+  // the frame's y axis.
+  EXPECT_EQ(joined(streams[0]),
+            "Contact (edge, face)\n"
+            "LabelVector (v1, <0, -0.025, 0>)\n"
+            "LabelVector (v2, <0, -1, 0>)\n"
+            "LabelVector (v3, <1, 0, 0>)\n"
+            "LabelVector (v4, <0, 0, 1>)\n"
+            "CreateFrame (tf1:KB; v1:KB; v2:KB; v3:KB, v4:KB)\n"
+            "AssignFrame (tf1)\n"
+            "AssignMode (P, P, F, F, P, P)\n"
+            "Force (<0, 0, -F_stick>, 0)\n"
+            "Pivot (edge, face; 0.17183; <0, 0.05, 0>)\n");
+  expect_valid(streams);
+}
+
 TEST(SeedExamples, PivotGuardTorqueIsLTimesFStickForOtherEdgeLengthsAndAngles) {
   // App. C: the jump is f * l whatever l and theta; the Pivot carries l and -theta.
   const double l = 0.065, theta = 0.42;
