@@ -297,5 +297,25 @@ TEST(LiveScenarios, PushAlongWallPushesTheTrueBlockEightCentimetresAlongTheWall)
   }
 }
 
+TEST(LiveScenarios, TumbleTipsTheBlockOverAndLeavesItFlatOnTheTruePlate) {
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/tumble.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
+    const auto& block = final_error(r, "block");
+    ASSERT_EQ(block.object, "block") << link;
+    // Flat on the true plate (top 0.098, half height 0.025) near where it was set down, and where
+    // the model has it (within 1 mm and 0.01 rad).
+    EXPECT_NEAR(block.true_xyz_m[2], 0.098 + 0.025, 0.0005) << link;
+    EXPECT_NEAR(block.true_xyz_m[0], 0.60, 0.005) << link;
+    EXPECT_NEAR(block.true_xyz_m[1], -0.22, 0.01) << link;
+    EXPECT_LT(block.position_error_m, 0.001) << link;
+    EXPECT_LT(block.orientation_error_rad, 0.01) << link;
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::run
