@@ -207,6 +207,7 @@ void LiveSession::end_push() {
     if (o.name == pushed_) o.X_WO = X_WO;
   }
   log::debug("pushing '{}' ended", pushed_);
+  moved_from_seq_[pushed_] = next_seq();
   pushed_.clear();
   rebuild_world(world_->X_WE());
 }
@@ -227,6 +228,7 @@ void LiveSession::apply_events(const scripted::OperatorOutput& out) {
       for (auto& o : scene_.objects) {
         if (o.name == held_) o.X_WO = X_WO;
       }
+      moved_from_seq_[held_] = next_seq();  // sensed before the release runs: where it no longer is
       held_.clear();
       rebuild_world(world_->X_WE());
     } else {
@@ -451,7 +453,9 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
 
 void LiveSession::on_message(const transport::Message& message, double now_s) {
   if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
-    const bool current = u->reason == "request";  // sensed now, on the station's request
+    // An answer to the station's request while it waits for one is the current state; a late
+    // answer to a repeated request (slow links) is as old as any other update.
+    const bool current = u->reason == "request" && state_ == State::kAwaitingEnvironment;
     for (const auto& o : u->objects) {
       const world::Object* modelled = scene_.find(o.name);
       if (modelled == nullptr) continue;  // not in the model (the model gains no objects here)
@@ -465,6 +469,8 @@ void LiveSession::on_message(const transport::Message& message, double now_s) {
       const double moved_m = (X_WO.translation() - modelled->X_WO.translation()).norm();
       const double turned_rad = Eigen::AngleAxisd(modelled->X_WO.linear().transpose() * X_WO.linear()).angle();
       if (moved_m > 1e-7 || turned_rad > 1e-7) {
+        log::debug("environment update ({}, seq {}): '{}' sensed {:.4f} m / {:.4f} rad from the model", u->reason,
+                   u->related_seq, o.name, moved_m, turned_rad);
         pending_updates_[o.name] = X_WO;
       } else {
         pending_updates_.erase(o.name);

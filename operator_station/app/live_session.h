@@ -132,8 +132,9 @@ class LiveSession {
   world::Scene scene_;  // the model without the tool (poses updated by the remote's sensing)
   std::string held_;    // the grasped scene object ("": the World holds the tool)
   geometry::Pose X_EO_held_ = geometry::Pose::Identity();  // its pose in E while held
-  // Per object the first seq sent after the operator last grasped or pushed it: an environment
-  // update sensed before that command (related_seq below it) is stale for the object.
+  // Per object the first seq sent after the operator last grasped, released, or started or ended
+  // pushing it: an environment update sensed before that command (related_seq below it) is
+  // stale for the object.
   std::map<std::string, std::uint64_t> moved_from_seq_;
   std::string pushed_;  // the object attached to E while pushing (§6.4), "" otherwise
   geometry::Pose X_EO_pushed_ = geometry::Pose::Identity();

@@ -317,5 +317,18 @@ TEST(LiveScenarios, TumbleTipsTheBlockOverAndLeavesItFlatOnTheTruePlate) {
   }
 }
 
+TEST(LiveScenarios, OverTheAcousticLinkALateEnvironmentAnswerDoesNotMoveTheBlockBackInTheModel) {
+  // On acoustic_1mile the answer to the station's environment request is slow, so the station
+  // asks again; the second answer arrives after the retried slide and the release. It is then
+  // as old as any update and must not put the block back where the failed slide left it (48 mm
+  // from where it really ended, before the mend).
+  const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/corner_slide.yaml", "acoustic_1mile"));
+  EXPECT_TRUE(r.summary.success) << r.summary.failure_reason;
+  const auto& block = final_error(r, "block");
+  ASSERT_EQ(block.object, "block");
+  EXPECT_NEAR(block.true_xyz_m[0], 0.72 - 0.025, 0.001);
+  EXPECT_LT(block.position_error_m, 0.003);
+}
+
 }  // namespace
 }  // namespace teleprog::run
