@@ -242,7 +242,7 @@ std::vector<Message> WorkcellRunner::on_message(const Message& message) {
       case Kind::kAbort: emit(interpreter_.abort(time_s(), observe()), messages); break;
       case Kind::kResync: receiver_.resync(control->seq); break;
       case Kind::kRequestEnvironment:
-        messages.emplace_back(environment_update("request", 0, false));
+        messages.emplace_back(environment_update("request", control->seq, false));  // echoes the request
         break;
       case Kind::kPing: break;
     }
@@ -277,24 +277,27 @@ transport::EnvironmentUpdate WorkcellRunner::environment_update(const std::strin
   return update;
 }
 
-void WorkcellRunner::update_payload(const control::Report& report) {
-  if (report.termination != control::Termination::kCompleted) return;
-  if (report.kind == control::PrimitiveKind::kRelease) {
+void WorkcellRunner::update_payload() {
+  // Follows what the gripper holds after every primitive (a grasp lost to a safety stop, or a
+  // release that ended early, must not leave a phantom weight): the held object's weight is
+  // compensated at every orientation from its mass and where it sits in the hand (its origin
+  // taken as the centre of mass: exact for boxes and symmetric parts). A real workcell would
+  // identify both from a static F/T reading after the lift.
+  const std::string name = sim_->gripper().grasped;
+  if (name == payload_object_) return;
+  payload_object_ = name;
+  const auto o = name.empty() ? std::nullopt : sim_->object(name);
+  if (!o) {
+    payload_object_.clear();
     controller_->set_payload(0.0, geometry::Vector3::Zero());
-  } else if (report.kind == control::PrimitiveKind::kGrasp) {
-    // The grasped object's weight, compensated at every orientation from its mass and where it
-    // sits in the hand (its origin taken as the centre of mass: exact for boxes and symmetric
-    // parts). A real workcell would identify both from a static F/T reading after the lift.
-    const std::string name = sim_->gripper().grasped;
-    const auto o = sim_->object(name);
-    if (!o) return;
-    double mass_kg = 0.0;
-    for (const auto& t : scenario_.true_objects()) {
-      if (t.name == name) mass_kg = sim::sim_object(t).mass_kg;
-    }
-    controller_->set_payload(mass_kg, sim_->X_WS().inverse() * o->X_WO.translation());
-    log::debug("payload '{}': {:.3f} kg", name, mass_kg);
+    return;
   }
+  double mass_kg = 0.0;
+  for (const auto& t : scenario_.true_objects()) {
+    if (t.name == name) mass_kg = sim::sim_object(t).mass_kg;
+  }
+  controller_->set_payload(mass_kg, sim_->X_WS().inverse() * o->X_WO.translation());
+  log::debug("payload '{}': {:.3f} kg", name, mass_kg);
 }
 
 void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report) const {
@@ -320,7 +323,7 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
       const auto report = controller_->report();
       const std::uint64_t seq = interpreter_.executing_seq();
       log_finish(seq, report);
-      update_payload(report);
+      update_payload();
       emit(interpreter_.finish(report, time_s(), obs), messages);
       if (report.termination == control::Termination::kGuard && obs.in_contact) {
         auto update = environment_update("contact", seq, true);

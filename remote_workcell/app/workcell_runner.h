@@ -85,8 +85,9 @@ class WorkcellRunner {
 
  private:
   void record(const transport::CommandStatus& status, const lang::Command* command);
-  /// After a completed Grasp the controller compensates the object's weight; after a Release, not.
-  void update_payload(const control::Report& report);
+  /// The controller compensates the weight of what the gripper holds (checked after every
+  /// primitive).
+  void update_payload();
   /// Debug log of a finished primitive: its message, the flange and the held object.
   void log_finish(std::uint64_t seq, const control::Report& report) const;
   void emit(const interpreter::Output& out, std::vector<transport::Message>& messages);
@@ -106,6 +107,7 @@ class WorkcellRunner {
   std::vector<CommandResult> results_;
   std::vector<TraceRow> trace_;
   bool trace_on_ = false;
+  std::string payload_object_;  // what the controller's payload compensation is for
   bool running_primitive_ = false;
   double next_state_s_ = 0.0;
   std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;

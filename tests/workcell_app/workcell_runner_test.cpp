@@ -74,6 +74,23 @@ TEST(WorkcellRunner, AGuardedMoveDownStopsOnTheTableAtTheContactForce) {
   EXPECT_TRUE(env_update) << "the sensed table is reported after the guarded contact";
 }
 
+TEST(WorkcellRunner, AnEnvironmentRequestIsAnsweredWithTheRequestsSeq) {
+  // The station matches the answer to the request it is waiting for (a late answer to a
+  // repeated request is stale), so the answer echoes the request's seq.
+  WorkcellRunner runner(table_scenario("runner_request"), puma());
+  transport::OperatorControl c;
+  c.kind = transport::OperatorControl::Kind::kRequestEnvironment;
+  c.seq = 17;
+  const auto out = runner.on_message(c);
+  ASSERT_EQ(out.size(), 1u);
+  const auto* u = std::get_if<transport::EnvironmentUpdate>(&out[0]);
+  ASSERT_NE(u, nullptr);
+  EXPECT_EQ(u->reason, "request");
+  EXPECT_EQ(u->related_seq, 17u);
+  ASSERT_FALSE(u->objects.empty());
+  EXPECT_EQ(u->objects[0].name, "table");
+}
+
 TEST(WorkcellRunner, AGuardedMoveThatMissesFailsDiscardsTheRestAndAlerts) {
   // In truth the table is 0.3 m lower than modelled: the guard is never met.
   WorkcellRunner runner(table_scenario("runner_miss",
