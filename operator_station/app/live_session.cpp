@@ -166,7 +166,15 @@ void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
                             tool.pieces);
     world_->grasp(attached);
   }
+  make_loop();
+}
+
+void LiveSession::make_loop() {
   loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);
+  if (!pushed_.empty()) {  // a rebuild while pushing carries the push over
+    push_state_.pushed_object = world_->find_body(pushed_);
+    loop_->modes().resume_push(push_state_);
+  }
 }
 
 void LiveSession::begin_push(const world::StepResult& before) {
@@ -179,22 +187,21 @@ void LiveSession::begin_push(const world::StepResult& before) {
   // The pushing contact (tool on the object), kept in E for the generator's pushing frame.
   Vector3 p_W = Vector3::Zero();
   int n = 0;
-  for (const auto& c : before.constraints) {
-    if (c.object2 == push.pushed_object) p_W += X_WE.translation() + c.p_EoC_W, ++n;
+  for (const auto& c : before.constraints) {  // p from E's origin before this cycle's motion
+    if (c.object2 == push.pushed_object) p_W += before.X_WE.translation() + c.p_EoC_W, ++n;
   }
   if (n == 0) return;
   p_EoP_E_ = X_WE.inverse() * Vector3(p_W / n);
   pushed_ = name;
   X_EO_pushed_ = X_WE.inverse() * world_->body_pose(push.pushed_object);
   moved_from_seq_[pushed_] = next_seq();
+  push_state_ = push;
   rebuild_world(X_WE);
   // A sensed resting pose touches its supports (d ~ 0): out to epsilon, where they are contacts.
   if (world_->separate(kMaxSeparation_m) < 0) {
     log::warn("pushing '{}': it stays in penetration (no way out within {} m)", name, kMaxSeparation_m);
   }
-  loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);  // sees the new pose
-  push.pushed_object = world_->find_body(name);
-  loop_->modes().resume_push(push);
+  make_loop();  // it sees the separated pose
   log::debug("pushing '{}' (attached to E): {} contacts", name, world_->evaluate().contacts.size());
 }
 
@@ -283,7 +290,7 @@ void LiveSession::cycle(double t_s) {
   held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
   apply_events(out);
   const world::StepResult before = loop_->last_world();
-  const master::LoopStep& ls = loop_->step(out.sample);
+  const master::LoopStep ls = loop_->step(out.sample);  // a copy: begin/end_push rebuild the loop
   if (ls.push_attach_failed && held_.empty() && pushed_.empty()) begin_push(before);
   if (!pushed_.empty() && world_->held().empty()) end_push();
   const world::StepResult& w = loop_->last_world();
@@ -300,9 +307,22 @@ void LiveSession::cycle(double t_s) {
   s.mode = motion_mode(ls.mode);
   s.contacts.reserve(w.contacts.size());
   for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
-  if (s.mode == cmdgen::MotionMode::kPush && !pushed_.empty()) {
+  if (s.mode == cmdgen::MotionMode::kPush) {
+    // The pushing contact point recorded when pushing began; without an attached object (the
+    // pusher is a held object, which the World cannot combine with a pushed one) the mean of
+    // the constraints with the pushed object, else E's origin.
     const filter::PushState& push = loop_->modes().push();
-    s.push = cmdgen::PushContact{X_BW * (world_->X_WE() * p_EoP_E_), X_BW.linear() * push.n_p_W};
+    Vector3 p_W = world_->X_WE() * p_EoP_E_;
+    if (pushed_.empty()) {
+      p_W = world_->X_WE().translation();
+      Vector3 sum = Vector3::Zero();
+      int n = 0;
+      for (const auto& c : w.constraints) {
+        if (c.object2 == push.pushed_object) sum += world_->X_WE().translation() + c.p_EoC_W, ++n;
+      }
+      if (n > 0) p_W = sum / n;
+    }
+    s.push = cmdgen::PushContact{X_BW * p_W, X_BW.linear() * push.n_p_W};
   }
   for (const auto& e : out.events) {
     if (e.kind == scripted::EventKind::grasp) {
@@ -422,6 +442,7 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
       log::warn("rollback: the virtual tool stays in penetration (no way out within {} m)", kMaxSeparation_m);
     } else if (moved_m > 0) {
       log::info("rollback: moved the virtual tool {:.6f} m out of penetration", moved_m);
+      make_loop();  // its constraints are those of the separated pose
     }
   };
   roll_back_to(step);
@@ -455,7 +476,8 @@ void LiveSession::on_message(const transport::Message& message, double now_s) {
   if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
     // An answer to the station's request while it waits for one is the current state; a late
     // answer to a repeated request (slow links) is as old as any other update.
-    const bool current = u->reason == "request" && state_ == State::kAwaitingEnvironment;
+    const bool current = u->reason == "request" && state_ == State::kAwaitingEnvironment && error_ &&
+                         u->related_seq == error_->seq;
     for (const auto& o : u->objects) {
       const world::Object* modelled = scene_.find(o.name);
       if (modelled == nullptr) continue;  // not in the model (the model gains no objects here)
@@ -476,7 +498,7 @@ void LiveSession::on_message(const transport::Message& message, double now_s) {
         pending_updates_.erase(o.name);
       }
     }
-    if (state_ == State::kAwaitingEnvironment && u->reason == "request") {
+    if (current) {
       env_request_s_ = -1;  // answered
       sensed_at_request_.clear();
       for (const auto& o : u->objects) sensed_at_request_[o.name] = to_pose(o.X_WO);

@@ -115,6 +115,8 @@ class LiveSession {
   /// tool riding on E) when pushing starts, and without it when a decisive pull ends it.
   void begin_push(const world::StepResult& before);
   void end_push();
+  /// A new station loop on the current World, carrying pushing over when an object is attached.
+  void make_loop();
   /// The seq the next submitted command will get.
   std::uint64_t next_seq() const;
   void submit(cmdgen::GeneratedStream stream, double now_s);
@@ -138,6 +140,7 @@ class LiveSession {
   std::map<std::string, std::uint64_t> moved_from_seq_;
   std::string pushed_;  // the object attached to E while pushing (§6.4), "" otherwise
   geometry::Pose X_EO_pushed_ = geometry::Pose::Identity();
+  filter::PushState push_state_;  // the push carried across World rebuilds
   geometry::Vector3 p_EoP_E_ = geometry::Vector3::Zero();  // the pushing contact point, in E
   // What was held at the start of each plan step: a rollback to step k restores it (the remote
   // never ran the grasp or release the operator made after the failed command).

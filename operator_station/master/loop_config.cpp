@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -11,7 +12,7 @@ namespace {
 
 std::string num(double v) {
   std::ostringstream o;
-  o << v;
+  o << std::setprecision(12) << v;
   return o.str();
 }
 
