@@ -52,6 +52,9 @@ world::Contact to_base(const world::Contact& c, const Pose& X_BW) {
   b.pivot_W = X_BW * c.pivot_W;
   b.n_W = R * c.n_W;
   b.e_W = R * c.e_W;
+  for (int i = 0; i < c.patch_W.size; ++i) {
+    b.patch_W.corners[static_cast<std::size_t>(i)] = X_BW * c.patch_W.corners[static_cast<std::size_t>(i)];
+  }
   return b;
 }
 

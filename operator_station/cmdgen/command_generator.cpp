@@ -361,6 +361,11 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   // the remote would press half the face into the surface), and nothing lands: no guard.
   std::vector<world::Contact> tilt_contacts;
   if (pivoting && landing && is_tilt_off(start_contacts, *landing, last.contacts)) {
+    // The pair's face contact becomes the new edge (or vertex) contact; other contacts stay.
+    for (const world::Contact& c : start_contacts) {
+      const bool same_pair = c.f1.object == landing->f1.object && c.f2.object == landing->f2.object;
+      if (!(same_pair && c.type == world::ContactType::face_face)) tilt_contacts.push_back(c);
+    }
     tilt_contacts.push_back(*landing);
     landing = nullptr;
     transition = Transition::kNone;

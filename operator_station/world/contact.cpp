@@ -84,7 +84,7 @@ ContactPatch patch_of(const std::vector<Vector3>& poly, const Vector3& n) {
     for (const Vector3& p : poly) patch.corners[static_cast<std::size_t>(patch.size++)] = p;
     return patch;
   }
-  const Vector3 u = (poly[1] - poly[0]).normalized();
+  const Vector3 u = n.unitOrthogonal();  // any in-plane basis (clipping may repeat corners)
   const Vector3 v = n.cross(u).normalized();
   int last = -1;
   for (int k = 0; k < kMaxPatch; ++k) {
