@@ -142,12 +142,13 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
 }
 
 void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
-  // What rides on E as MO: the grasped object, else the pushed one (§6.4: rigidly attached
-  // while pushing), else the tool itself.
-  const std::string& attached = !held_.empty() ? held_ : pushed_;
-  const Pose& X_EO_attached = !held_.empty() ? X_EO_held_ : X_EO_pushed_;
+  // What rides on E as MO: the pushed object while pushing (§6.4: rigidly attached), else the
+  // grasped one, else the tool itself. A grasped object that pushes rides on E as well.
+  const std::string& attached = !pushed_.empty() ? pushed_ : held_;
+  const Pose& X_EO_attached = !pushed_.empty() ? X_EO_pushed_ : X_EO_held_;
+  const bool held_rides = !pushed_.empty() && !held_.empty();
   for (auto it = pending_updates_.begin(); it != pending_updates_.end(); it = pending_updates_.erase(it)) {
-    if (it->first == attached) continue;  // it moves with E (its grasp is not re-sensed)
+    if (it->first == attached || it->first == held_) continue;  // they move with E
     for (auto& o : scene_.objects) {
       if (o.name == it->first) o.X_WO = it->second;
     }
@@ -155,6 +156,16 @@ void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
   world::Scene scene = scene_;
   const world::Object tool = tool_object(gripper_opening_m_, X_WE);
   if (attached.empty()) scene.objects.push_back(tool);
+  std::vector<world::Polyhedron> held_pieces;
+  if (held_rides) {
+    for (auto it = scene.objects.begin(); it != scene.objects.end(); ++it) {
+      if (it->name == held_) {
+        held_pieces = it->pieces;
+        scene.objects.erase(it);
+        break;
+      }
+    }
+  }
   for (auto& o : scene.objects) {
     if (o.name == attached) o.X_WO = X_WE * X_EO_attached;
   }
@@ -169,6 +180,20 @@ void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
                             tool.pieces);
     world_->grasp(attached);
   }
+  if (held_rides) {
+    // The grasped object pushes: it rides on E too, and its contacts are wanted like the
+    // pushed object's; only the fingers must keep clear.
+    world_->add_moving_body(held_, world::World::kEndEffector, X_EO_held_, held_pieces);
+    std::vector<world::NamePair> wanted, unwanted;
+    for (std::size_t b = 0; b < world_->body_count(); ++b) {
+      const std::string& name = world_->body_name(static_cast<int>(b));
+      if (name == attached || name == held_ || name == kToolName) continue;
+      wanted.emplace_back(attached, name);
+      wanted.emplace_back(held_, name);
+      unwanted.emplace_back(kToolName, name);
+    }
+    world_->set_monitoring(wanted, unwanted);
+  }
   make_loop();
 }
 
@@ -181,8 +206,9 @@ void LiveSession::make_loop() {
 }
 
 void LiveSession::begin_push(const world::StepResult& before) {
-  // The station loop could not attach the pushed object (the World holds the tool): rebuild the
-  // World with it attached and the tool riding on E, and carry the push state over.
+  // The station loop could not attach the pushed object (the World holds the tool or a grasped
+  // object): rebuild the World with it attached, the tool (and a grasped pusher) riding on E,
+  // and carry the push state over.
   filter::PushState push = loop_->modes().push();
   if (!push.active || push.pushed_object < 0) return;
   const std::string name = world_->body_name(push.pushed_object);
@@ -294,7 +320,7 @@ void LiveSession::cycle(double t_s) {
   apply_events(out);
   const world::StepResult before = loop_->last_world();
   const master::LoopStep ls = loop_->step(out.sample);  // a copy: begin/end_push rebuild the loop
-  if (ls.push_attach_failed && held_.empty() && pushed_.empty()) begin_push(before);
+  if (ls.push_attach_failed && pushed_.empty()) begin_push(before);
   if (!pushed_.empty() && world_->held().empty()) end_push();
   const world::StepResult& w = loop_->last_world();
   const bool refused = w.status == world::StepStatus::refused_unwanted_collision;

@@ -317,6 +317,29 @@ TEST(LiveScenarios, TumbleTipsTheBlockOverAndLeavesItFlatOnTheTruePlate) {
   }
 }
 
+TEST(LiveScenarios, PushWithBlockPushesTheTrueBlockWithAHeldBlock) {
+  // The pusher is a grasped object: while pushing, the virtual world carries both blocks on the
+  // hand with their contacts wanted (World::set_monitoring), and releases the pushed one on the
+  // decisive pull.
+  for (const char* link : {"lan", "earth_moon"}) {
+    const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/push_with_block.yaml", link));
+    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    const auto& block = final_error(r, "block");
+    ASSERT_EQ(block.object, "block") << link;
+    // From its true x = 0.668 pushed 4 cm (the pusher's lag and the release: 3 mm), on the
+    // table, and where the model has it (3 mm).
+    EXPECT_NEAR(block.true_xyz_m[0], 0.668 + 0.04, 0.003) << link;
+    EXPECT_NEAR(block.true_xyz_m[2], 0.095, 0.0005) << link;
+    EXPECT_LT(block.position_error_m, 0.003) << link;
+    const auto& pusher = final_error(r, "pusher");
+    ASSERT_EQ(pusher.object, "pusher") << link;
+    EXPECT_NEAR(pusher.true_xyz_m[2], 0.095, 0.0005) << link;  // set back down on the table
+  }
+}
+
 TEST(LiveScenarios, OverTheAcousticLinkALateEnvironmentAnswerDoesNotMoveTheBlockBackInTheModel) {
   // On acoustic_1mile the answer to the station's environment request is slow, so the station
   // asks again; the second answer arrives after the retried slide and the release. It is then
