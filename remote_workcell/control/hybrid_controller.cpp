@@ -185,19 +185,29 @@ void HybridController::set_payload(double mass_kg, const Vector3& p_SoCm_S) {
 }
 
 Vector6 HybridController::payload_reading_S(const Joints& q) const {
+  return payload_reading_S(flange_in_world(q) * params_.X_ES);
+}
+
+Vector6 HybridController::payload_reading_S(const Pose& X_WS) const {
   Vector6 w = Vector6::Zero();
   if (payload_mass_kg_ <= 0) return w;
-  const Matrix3 R_SW = (flange_in_world(q) * params_.X_ES).linear().transpose();
-  const Vector3 weight_S = R_SW * (payload_mass_kg_ * params_.gravity_W);
+  const Vector3 weight_S = X_WS.linear().transpose() * (payload_mass_kg_ * params_.gravity_W);
   w.head<3>() = -weight_S;                       // the reading is minus the external wrench
   w.tail<3>() = -p_SoCm_S_.cross(weight_S);
   return w;
 }
 
+Vector6 HybridController::contact_wrench_S(const ControllerInput& in, const Pose& X_WS) const {
+  return in.F_S - bias_S_ - payload_reading_S(X_WS);
+}
+
 Vector6 HybridController::wrench_in_T(const ControllerInput& in) const {
-  const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
+  return wrench_in_T(in, flange_in_world(in.q) * params_.X_ES);
+}
+
+Vector6 HybridController::wrench_in_T(const ControllerInput& in, const Pose& X_WS) const {
   const Matrix3 R_TW = prim_.X_WT.linear().transpose();
-  const Vector6 F_S = in.F_S - bias_S_ - payload_reading_S(in.q);
+  const Vector6 F_S = contact_wrench_S(in, X_WS);
   const Vector3 f_W = X_WS.linear() * F_S.head<3>();
   const Vector3 t_W = X_WS.linear() * F_S.tail<3>() +
                       (X_WS.translation() - p_WTo_now()).cross(f_W);
@@ -330,8 +340,9 @@ bool HybridController::track(const Pose& X_WE_target, double dt, std::string* wh
 }
 
 void HybridController::cartesian_update(const ControllerInput& in, double dt) {
-  // Filtered wrench in T, its rate, flange acceleration in T.
-  const Vector6 raw = wrench_in_T(in);
+  // Filtered wrench in T, its rate, flange acceleration in T. One FK for the sensor pose.
+  const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
+  const Vector6 raw = wrench_in_T(in, X_WS);
   const double aw = params_.wrench_filter_s > 0 ? std::min(1.0, dt / params_.wrench_filter_s) : 1.0;
   F_T_ = have_prev_ ? Vector6(F_T_ + aw * (raw - F_T_)) : raw;
   const double rate = (F_T_.head<3>() - F_T_prev_.head<3>()).norm() / dt;
@@ -354,7 +365,6 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
   }
 
   const double kt = params_.wrist_stiffness_N_per_m.mean();
-  const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
   const double lever = (X_WS.translation() - p_WTo_now()).norm();
   const double kr = params_.wrist_stiffness_Nm_per_rad.mean() + kt * lever * lever;
   auto stiffness = [&](int i) { return i < 3 ? kt : kr; };
@@ -365,7 +375,7 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
   };
 
   // Low-level safety: always active.
-  const Vector6 F_S_contact = in.F_S - bias_S_ - payload_reading_S(in.q);
+  const Vector6 F_S_contact = contact_wrench_S(in, X_WS);
   const Vector3 f_S = F_S_contact.head<3>(), t_S = F_S_contact.tail<3>();
   if (!reacting_) {
     std::string why;

@@ -198,6 +198,11 @@ class HybridController {
   void cartesian_update(const ControllerInput& in, double dt);
   bool track(const Pose& X_WE_target, double dt, std::string* why);
   Vector6 wrench_in_T(const ControllerInput& in) const;
+  /// The same with the sensor pose X_WS of in.q already computed (one FK per control step).
+  Vector6 wrench_in_T(const ControllerInput& in, const Pose& X_WS) const;
+  /// The reading less the bias and the payload's weight: the contact wrench in S, about S.
+  Vector6 contact_wrench_S(const ControllerInput& in, const Pose& X_WS) const;
+  Vector6 payload_reading_S(const Pose& X_WS) const;
   /// The task frame's origin now: X_WT's origin carried along by the commanded translation on
   /// the position-controlled axes, so that moments are taken about the point that slides with
   /// the hand (the contact point of a slide), not about where the slide began.
