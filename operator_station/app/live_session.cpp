@@ -205,7 +205,7 @@ void LiveSession::make_loop() {
   }
 }
 
-void LiveSession::begin_push(const world::StepResult& before) {
+void LiveSession::begin_push() {
   // The station loop could not attach the pushed object (the World holds the tool or a grasped
   // object): rebuild the World with it attached, the tool (and a grasped pusher) riding on E,
   // and carry the push state over.
@@ -213,14 +213,6 @@ void LiveSession::begin_push(const world::StepResult& before) {
   if (!push.active || push.pushed_object < 0) return;
   const std::string name = world_->body_name(push.pushed_object);
   const Pose X_WE = world_->X_WE();
-  // The pushing contact (tool on the object), kept in E for the generator's pushing frame.
-  Vector3 p_W = Vector3::Zero();
-  int n = 0;
-  for (const auto& c : before.constraints) {  // p from E's origin before this cycle's motion
-    if (c.object2 == push.pushed_object) p_W += before.X_WE.translation() + c.p_EoC_W, ++n;
-  }
-  if (n == 0) return;
-  p_EoP_E_ = X_WE.inverse() * Vector3(p_W / n);
   pushed_ = name;
   X_EO_pushed_ = X_WE.inverse() * world_->body_pose(push.pushed_object);
   moved_from_seq_[pushed_] = next_seq();
@@ -318,9 +310,8 @@ void LiveSession::cycle(double t_s) {
   const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
   held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
   apply_events(out);
-  const world::StepResult before = loop_->last_world();
   const master::LoopStep ls = loop_->step(out.sample);  // a copy: begin/end_push rebuild the loop
-  if (ls.push_attach_failed && pushed_.empty()) begin_push(before);
+  if (ls.push_attach_failed && pushed_.empty()) begin_push();
   if (!pushed_.empty() && world_->held().empty()) end_push();
   const world::StepResult& w = loop_->last_world();
   const bool refused = w.status == world::StepStatus::refused_unwanted_collision;
@@ -337,20 +328,8 @@ void LiveSession::cycle(double t_s) {
   s.contacts.reserve(w.contacts.size());
   for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
   if (s.mode == cmdgen::MotionMode::kPush) {
-    // The pushing contact point recorded when pushing began; without an attached object (the
-    // pusher is a held object, which the World cannot combine with a pushed one) the mean of
-    // the constraints with the pushed object, else E's origin.
     const filter::PushState& push = loop_->modes().push();
-    Vector3 p_W = world_->X_WE() * p_EoP_E_;
-    if (pushed_.empty()) {
-      p_W = world_->X_WE().translation();
-      Vector3 sum = Vector3::Zero();
-      int n = 0;
-      for (const auto& c : w.constraints) {
-        if (c.object2 == push.pushed_object) sum += world_->X_WE().translation() + c.p_EoC_W, ++n;
-      }
-      if (n > 0) p_W = sum / n;
-    }
+    const Vector3 p_W = world_->X_WE() * push.p_EoC_E;  // the pushing contact, riding with E
     s.push = cmdgen::PushContact{X_BW * p_W, X_BW.linear() * push.n_p_W};
   }
   for (const auto& e : out.events) {

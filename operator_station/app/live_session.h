@@ -113,7 +113,7 @@ class LiveSession {
   void trace_contacts(double t_s, const world::StepResult& w);
   /// Pushing in a live session: the World is rebuilt with the pushed object attached to E (the
   /// tool riding on E) when pushing starts, and without it when a decisive pull ends it.
-  void begin_push(const world::StepResult& before);
+  void begin_push();
   void end_push();
   /// A new station loop on the current World, carrying pushing over when an object is attached.
   void make_loop();
@@ -141,7 +141,6 @@ class LiveSession {
   std::string pushed_;  // the object attached to E while pushing (§6.4), "" otherwise
   geometry::Pose X_EO_pushed_ = geometry::Pose::Identity();
   filter::PushState push_state_;  // the push carried across World rebuilds
-  geometry::Vector3 p_EoP_E_ = geometry::Vector3::Zero();  // the pushing contact point, in E
   // What was held at the start of each plan step: a rollback to step k restores it (the remote
   // never ran the grasp or release the operator made after the failed command).
   std::map<int, std::pair<std::string, geometry::Pose>> held_at_step_;

@@ -36,6 +36,9 @@ struct PushState {
   int pushed_object = -1;            ///< world body index of the pushed object
   Vector3 n_p_W = Vector3::UnitX();  ///< pushing contact normal at entry (from PO towards MO)
   double mu = 0.5;                   ///< friction coefficient of the sliding contact
+  /// The pushing contact point at entry, from E's origin in E's axes: it rides with E while
+  /// pushing (where the pushing frame of the commands sits).
+  Vector3 p_EoC_E = Vector3::Zero();
 };
 
 struct FilterInput {

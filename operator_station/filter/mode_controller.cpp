@@ -149,6 +149,7 @@ void ModeController::start_push(const Constraint& c) {
   input_.push.pushed_object = c.object2;
   input_.push.n_p_W = c.n_W.normalized();
   input_.push.mu = mu;
+  input_.push.p_EoC_E = input_.X_WE.linear().transpose() * c.p_EoC_W;
   mode_ = Mode::push;
   emit(ControllerEventKind::push_started, c.object2);
 }

@@ -109,6 +109,7 @@ TEST(ModeController, ADecisivePushEntersPushingAndADecisivePullLeavesIt) {
   EXPECT_EQ(mc.events().back().object, 5);
   EXPECT_EQ(mc.push().pushed_object, 5);
   EXPECT_DOUBLE_EQ(mc.push().mu, 0.4);
+  EXPECT_EQ(mc.push().p_EoC_E, Vector3(0, 0, -0.15));  // the pushing contact, in E (= W here)
   // The station attached the block: its support contact is now the constraint (no freeze).
   const ConstraintSet support = {contact_with(1, Vector3::UnitZ())};
   const FilterOutput& p = mc.step({Vector3(1e-3, 0, -1e-4), Vector3::Zero()}, Pose::Identity(), support);
