@@ -18,6 +18,10 @@ void set_level(const std::string& level_name);
 /// Names this process in every line (e.g. "station", "workcell", "link").
 void set_component(const std::string& component);
 
+/// True when debug lines are written: callers that build a message with work of their own (a
+/// trace in a real-time loop) check this first.
+inline bool debug_enabled() { return logger().should_log(spdlog::level::debug); }
+
 template <typename... Args>
 void trace(spdlog::format_string_t<Args...> fmt, Args&&... args) {
   logger().trace(fmt, std::forward<Args>(args)...);

@@ -290,6 +290,7 @@ void LiveSession::submit(cmdgen::GeneratedStream stream, double now_s) {
 }
 
 void LiveSession::trace_contacts(double t_s, const world::StepResult& w) {
+  if (!log::debug_enabled()) return;  // the trace builds strings: not in every cycle for nothing
   std::string now;
   for (const auto& c : w.contacts) {
     now += " " + world_->body_name(c.f1.object) + "/" + world_->body_name(c.f2.object) + ":" + world::to_string(c.type) +

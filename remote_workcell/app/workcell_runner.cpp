@@ -301,6 +301,7 @@ void WorkcellRunner::update_payload() {
 }
 
 void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report) const {
+  if (!log::debug_enabled()) return;
   std::string held;
   const auto g = sim_->gripper();
   if (!g.grasped.empty()) {
@@ -335,9 +336,11 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
     const bool start = out.primitive.has_value();
     emit(out, messages);
     if (start) {
-      log::debug("t {:.3f} s: seq {} starts a {} ({}), flange at {}", time_s(), interpreter_.executing_seq(),
-                 control::to_string(out.primitive->kind), out.primitive->selection.to_string(),
-                 geometry::to_string(sim_->X_WE()));
+      if (log::debug_enabled()) {  // the message formats poses: only when it is written
+        log::debug("t {:.3f} s: seq {} starts a {} ({}), flange at {}", time_s(), interpreter_.executing_seq(),
+                   control::to_string(out.primitive->kind), out.primitive->selection.to_string(),
+                   geometry::to_string(sim_->X_WE()));
+      }
       controller_->start(*out.primitive, controller_input());
       running_primitive_ = true;  // a rejected start shows up as a finished kRejected report
     }
