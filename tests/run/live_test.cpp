@@ -222,13 +222,17 @@ const station::ObjectError& final_error(const station::RunReport& r, const std::
 
 // Each scenario's truth makes one generated guarded motion fail at the remote; the station must
 // roll back (the grasped object still in the hand), update its model and finish the task.
+void expect_one_recovery(const station::RunReport& r, const char* link) {
+  EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
+  EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
+  EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
+  EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+}
+
 TEST(LiveScenarios, PickAndPlacePutsTheBlockOnTheStandAfterOneRecoveryOverLanAndEarthMoon) {
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/pick_and_place.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
@@ -243,10 +247,7 @@ TEST(LiveScenarios, PickAndPlacePutsTheBlockOnTheStandAfterOneRecoveryOverLanAnd
 TEST(LiveScenarios, PegInHoleTouchesTheSensedFixtureAndTheRemoteInsertsThePeg) {
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/peg_in_hole.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     const auto& peg = final_error(r, "peg");
     ASSERT_EQ(peg.object, "peg") << link;
     // In the hole (centre x = 0.73, y = -0.15, 0.5 mm clearance per side) and 15 mm below the
@@ -260,10 +261,7 @@ TEST(LiveScenarios, PegInHoleTouchesTheSensedFixtureAndTheRemoteInsertsThePeg) {
 TEST(LiveScenarios, CornerSlideMeetsTheSensedWallAndLeavesTheBlockInTheTrueCorner) {
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/corner_slide.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
@@ -280,10 +278,7 @@ TEST(LiveScenarios, CornerSlideMeetsTheSensedWallAndLeavesTheBlockInTheTrueCorne
 TEST(LiveScenarios, PushAlongWallPushesTheTrueBlockEightCentimetresAlongTheWall) {
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/push_along_wall.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
@@ -300,10 +295,7 @@ TEST(LiveScenarios, PushAlongWallPushesTheTrueBlockEightCentimetresAlongTheWall)
 TEST(LiveScenarios, TumbleTipsTheBlockOverAndLeavesItFlatOnTheTruePlate) {
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/tumble.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0) << link;
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
@@ -323,10 +315,7 @@ TEST(LiveScenarios, PushWithBlockPushesTheTrueBlockWithAHeldBlock) {
   // decisive pull.
   for (const char* link : {"lan", "earth_moon"}) {
     const auto r = run_scenario(options(TELEPROG_SOURCE_DIR "/scenarios/push_with_block.yaml", link));
-    EXPECT_TRUE(r.summary.success) << link << ": " << r.summary.failure_reason;
-    EXPECT_EQ(r.summary.stats.errors_detected, 1u) << link;
-    EXPECT_EQ(r.summary.stats.recoveries, 1u) << link;
-    EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u) << link;
+    expect_one_recovery(r, link);
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
     // From its true x = 0.668 pushed 4 cm (the pusher's lag and the release: 3 mm), on the
