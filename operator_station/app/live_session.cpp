@@ -194,6 +194,15 @@ void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
     }
     world_->set_monitoring(wanted, unwanted);
   }
+  // Sensed poses (a rollback, an object attached where it rests) touch or overlap their
+  // supports by micrometres, and a world step cannot stop a pair that starts overlapped from
+  // going deeper: move out to epsilon first, where those pairs are contacts.
+  const double moved_m = world_->separate(kMaxSeparation_m);
+  if (moved_m < 0) {
+    log::warn("the virtual tool stays in penetration (no way out within {} m)", kMaxSeparation_m);
+  } else if (moved_m > 0) {
+    log::info("moved the virtual tool {:.6f} m out of penetration", moved_m);
+  }
   make_loop();
 }
 
@@ -218,11 +227,6 @@ void LiveSession::begin_push() {
   moved_from_seq_[pushed_] = next_seq();
   push_state_ = push;
   rebuild_world(X_WE);
-  // A sensed resting pose touches its supports (d ~ 0): out to epsilon, where they are contacts.
-  if (world_->separate(kMaxSeparation_m) < 0) {
-    log::warn("pushing '{}': it stays in penetration (no way out within {} m)", name, kMaxSeparation_m);
-  }
-  make_loop();  // it sees the separated pose
   log::debug("pushing '{}' (attached to E): {} contacts", name, world_->evaluate().contacts.size());
 }
 
@@ -443,16 +447,7 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
     }
     log::debug("rollback to plan step {} (holding '{}'): E at {}", k, held_, geometry::to_string(X_WE));
     for (const auto& [name, X] : sensed_at_request_) log::debug("  sensed '{}' at {}", name, geometry::to_string(X));
-    rebuild_world(X_WE);
-    // The sensed poses put the held object on (a few um into) the surface it rests on, and a
-    // world step cannot stop a pair that starts overlapped from going deeper: move out first.
-    const double moved_m = world_->separate(kMaxSeparation_m);
-    if (moved_m < 0) {
-      log::warn("rollback: the virtual tool stays in penetration (no way out within {} m)", kMaxSeparation_m);
-    } else if (moved_m > 0) {
-      log::info("rollback: moved the virtual tool {:.6f} m out of penetration", moved_m);
-      make_loop();  // its constraints are those of the separated pose
-    }
+    rebuild_world(X_WE);  // which also moves the tool out of any penetration the sensed poses leave
   };
   roll_back_to(step);
   // A contact step (slide, pivot, push) cannot restart without its contact, which the remote's
@@ -471,7 +466,7 @@ void LiveSession::finish_recovery(double now_s, std::vector<transport::Message>&
     }
   }
   gen_.reset();
-  recovered_below_seq_ = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+  recovered_below_seq_ = next_seq();
   out.emplace_back(supervisor_.resume(now_s));
   op_.restart_step(static_cast<std::size_t>(step));
   ++recoveries_;
