@@ -275,7 +275,7 @@ double World::separate(double max_m) {
   Vector3 moved = Vector3::Zero();
   // One penetrating pair at a time, out along the face normal of either piece that needs the
   // shortest translation (the separating-axis test on face normals, exact for touching boxes),
-  // to exactly epsilon: the pair is then in contact, not apart.
+  // to epsilon plus the penetration tolerance: the pair is then in contact, not apart.
   for (int iter = 0; iter < 16 && result_.penetration; ++iter) {
     int worst = -1;
     double worst_gap = kInf;

@@ -109,7 +109,8 @@ class World {
   /// When monitored pairs are in penetration at the current pose (closer than epsilon: a pose
   /// placed from sensed data, e.g. a rollback, or an object attached where it touches), moves E
   /// out pair by pair, each along the face normal (of either piece) needing the shortest
-  /// translation, to exactly epsilon, so that those pairs are then in contact. Steps that start
+  /// translation, to epsilon (plus the penetration tolerance), so that those pairs are then in
+  /// contact. Steps that start
   /// overlapped cannot stop a pair from going deeper, hence this. Returns the distance moved [m]
   /// (0 when nothing penetrated), or a negative value when more than max_m would be needed or a
   /// pair does not clear (E is then left where it was).
