@@ -110,8 +110,8 @@ class World {
   /// placed from sensed data, e.g. a rollback, or an object attached where it touches), moves E
   /// out pair by pair, each along the face normal (of either piece) needing the shortest
   /// translation, to epsilon (plus the penetration tolerance), so that those pairs are then in
-  /// contact. Steps that start
-  /// overlapped cannot stop a pair from going deeper, hence this. Returns the distance moved [m]
+  /// contact. Steps that start overlapped cannot stop a pair from going deeper, hence this.
+  /// Returns the distance moved [m]
   /// (0 when nothing penetrated), or a negative value when more than max_m would be needed or a
   /// pair does not clear (E is then left where it was).
   double separate(double max_m);
