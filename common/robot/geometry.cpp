@@ -148,12 +148,15 @@ std::vector<LinkGeometry> puma_link_geometry(const RobotModel& model) {
   std::vector<LinkGeometry> links(7);
   for (int i = 0; i < 7; ++i) links[static_cast<std::size_t>(i)].link = i;
 
-  // Link 0, pedestal, in B: column up to 0.25 m below the shoulder.
+  // Link 0, pedestal, in B: column up to 0.25 m below the shoulder. The column (pedestal and
+  // trunk) is slim enough that the forearm, hanging beside it at the shoulder offset d3, clears
+  // it: column radius + forearm radius (and elbow hub half-length) < d3, as on the real arm.
   const double trunk_drop = std::min(0.25, d1);
+  const double column_radius = std::clamp(d3 - 0.065, 0.03, 0.12);
   links[0].name = "pedestal";
   if (d1 - trunk_drop > 0.01) {
     links[0].parts.push_back(
-        make_prism("pedestal", regular_polygon(origin2, 0.12, kSides), 0.0, d1 - trunk_drop));
+        make_prism("pedestal", regular_polygon(origin2, column_radius, kSides), 0.0, d1 - trunk_drop));
   }
 
   // Link 1 in L1 (x1 forward, y1 = z0 up, z1 = joint 2 axis): trunk column about y1 and the
@@ -161,7 +164,7 @@ std::vector<LinkGeometry> puma_link_geometry(const RobotModel& model) {
   links[1].name = "trunk";
   const Pose X_1trunk = axes(Vector3::UnitZ(), Vector3::UnitX(), Vector3::UnitY());
   links[1].parts.push_back(
-      make_prism("trunk", regular_polygon(origin2, 0.10, kSides), -trunk_drop, 0.10, X_1trunk));
+      make_prism("trunk", regular_polygon(origin2, column_radius, kSides), -trunk_drop, 0.10, X_1trunk));
   links[1].parts.push_back(make_prism("shoulder_hub", regular_polygon(origin2, 0.10, kSides),
                                       -0.12, shoulder_offset + 0.06));
 

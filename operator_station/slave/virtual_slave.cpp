@@ -137,6 +137,9 @@ VirtualSlave::VirtualSlave(world::Scene scene, robot::RobotModel model, const Jo
   add_body(pre + ".palm", -1, link_frames_[6], {closed.palm});
   add_body(pre + ".finger_left", -1, finger_frame_left_, {closed.finger_left});
   add_body(pre + ".finger_right", -1, finger_frame_right_, {closed.finger_right});
+  if (const auto p = self_collision()) {
+    throw std::invalid_argument("VirtualSlave: initial configuration: " + describe_self_collision(*p));
+  }
   use_default_monitoring();
   evaluate();
 }
@@ -215,8 +218,15 @@ const SlaveResult& VirtualSlave::from_world(const world::StepResult& r, SlaveSta
     CollisionAlert a;
     a.object_1 = r.blocking_1;
     a.object_2 = r.blocking_2;
-    a.message = "unwanted collision: " + link_label(a.object_1, &a.link) + " would hit '" +
-                a.object_2 + "'";
+    auto is_robot = [&](const std::string& n) {
+      return std::any_of(bodies_.begin(), bodies_.end(), [&](const RobotBody& b) { return b.name == n; });
+    };
+    if (!is_robot(a.object_1) && is_robot(a.object_2)) {
+      std::swap(a.object_1, a.object_2);  // a held object against the arm: name the arm first
+    }
+    int link_2 = -1;
+    a.message = "unwanted collision: " + link_label(a.object_1, &a.link) + " would hit " +
+                (is_robot(a.object_2) ? link_label(a.object_2, &link_2) : "'" + a.object_2 + "'");
     result_.status = SlaveStatus::refused_unwanted_collision;
     result_.message = a.message;
     result_.fraction = 0.0;
@@ -256,7 +266,13 @@ const SlaveResult& VirtualSlave::set_joints(const Joints& q) {
   if (const auto v = robot::check_joint_limits(model_, q, 1e-12)) {
     throw std::invalid_argument("set_joints: " + v->message);
   }
+  const Joints q_before = q_;
   place(q);
+  if (const auto p = self_collision()) {
+    const std::string why = describe_self_collision(*p);
+    place(q_before);
+    throw std::invalid_argument("set_joints: " + why);
+  }
   return evaluate();
 }
 
@@ -431,6 +447,7 @@ void VirtualSlave::use_default_monitoring() {
       (gripper_may_touch ? wanted : unwanted).push_back({b.name, o.name});
     }
   }
+  for (const auto& p : self_collision_pairs()) unwanted.push_back(p);
   const bool scene_lists = !scene_wanted_.empty() || !scene_unwanted_.empty();
   if (!scene_lists) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -479,6 +496,46 @@ void VirtualSlave::log_queries(bool clear) {
 }
 
 // ---- inspection -------------------------------------------------------------------------------
+
+std::vector<world::NamePair> VirtualSlave::self_collision_pairs() const {
+  // Chain position: links 0..6, the gripper parts after link 6.
+  auto order = [](const RobotBody& b) { return b.link >= 0 ? b.link : 7; };
+  std::vector<world::NamePair> pairs;
+  for (const auto& a : bodies_) {
+    for (const auto& b : bodies_) {
+      const int la = order(a), lb = order(b);
+      if (la >= lb) continue;
+      const bool base_vs_far = la <= 2 && lb >= 3 && !(la == 2 && lb == 3);
+      const bool forearm_vs_hand = la == 3 && lb >= 6;
+      if (base_vs_far || forearm_vs_hand) pairs.push_back({a.name, b.name});
+    }
+  }
+  return pairs;
+}
+
+std::optional<world::NamePair> VirtualSlave::self_collision() const {
+  auto find = [&](const std::string& n) -> const RobotBody& {
+    return *std::find_if(bodies_.begin(), bodies_.end(), [&](const RobotBody& b) { return b.name == n; });
+  };
+  for (const auto& p : self_collision_pairs()) {
+    const RobotBody& a = find(p.first);
+    const RobotBody& b = find(p.second);
+    const Pose X_WA = world_.frame_pose(a.frame), X_WB = world_.frame_pose(b.frame);
+    for (const auto& pa : a.pieces) {
+      for (const auto& pb : b.pieces) {
+        if (world::exact_convex_distance(pa, X_WA, pb, X_WB).distance_m <= params_.world.unwanted_epsilon_m) {
+          return p;
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::string VirtualSlave::describe_self_collision(const world::NamePair& p) const {
+  int link = -1;
+  return link_label(p.first, &link) + " overlaps " + link_label(p.second, &link);
+}
 
 std::vector<Clearance> VirtualSlave::clearances() const {
   std::vector<Clearance> out;

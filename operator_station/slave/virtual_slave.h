@@ -122,8 +122,9 @@ class VirtualSlave {
   /// opened to params.initial_opening_m, and sets the default monitoring (see
   /// default_monitoring). X_WB is model.X_WB.
   /// @throws std::invalid_argument when the model lacks the PUMA structure, q0 is not finite or
-  /// outside the joint limits (naming the joint), the opening is out of range, or a robot body
-  /// name clashes with a scene object.
+  /// outside the joint limits (naming the joint), q0 puts a self-collision pair into contact
+  /// (naming both links), the opening is out of range, or a robot body name clashes with a
+  /// scene object.
   VirtualSlave(world::Scene scene, robot::RobotModel model, const Joints& q0,
                const SlaveParams& params = {});
 
@@ -136,7 +137,8 @@ class VirtualSlave {
   /// Contacts and clearances at the current configuration without moving.
   const SlaveResult& evaluate();
   /// Teleports the arm to q (no sweep check) and evaluates there (initialisation, resync).
-  /// @throws std::invalid_argument when q is outside the limits (naming the joint).
+  /// @throws std::invalid_argument when q is outside the limits (naming the joint) or in
+  /// self-collision (naming both links); the arm then stays where it was.
   const SlaveResult& set_joints(const Joints& q);
 
   // ---- gripper ----
@@ -162,12 +164,22 @@ class VirtualSlave {
   /// when it gives any, else every non-fixed object vs every other object); gripper parts vs
   /// non-fixed objects wanted (the fingers may touch the object they are about to grasp, the
   /// palm may touch a pushable object) and vs fixed objects unwanted; every arm link vs every
-  /// scene object unwanted. Scene pairs that name robot bodies replace the default for that pair.
+  /// scene object unwanted, which includes the held object (it moves with E, the links with
+  /// their own frames: the World checks such a pair with both moving); the self-collision pairs
+  /// (self_collision_pairs) unwanted. Scene pairs that name robot bodies replace the default for
+  /// that pair.
   void use_default_monitoring();
   /// Replaces both lists (names of scene objects and robot bodies).
   /// @throws std::invalid_argument naming an unknown body.
   void set_monitoring(const std::vector<world::NamePair>& wanted,
                       const std::vector<world::NamePair>& unwanted);
+  /// The arm's self-collision pairs: pedestal, trunk and upper arm (links 0-2) against the
+  /// forearm, wrist, flange and gripper (links 3-6, palm, fingers; not the adjacent upper arm /
+  /// forearm), and the forearm against the flange and gripper. The wrist's own parts (links 4-6
+  /// and the gripper) are not paired: their boxes approximate a wrist whose joint limits, not
+  /// its housings, bound its motion (a joint 5 bend beyond ~80 degrees would otherwise touch
+  /// the modelled housing).
+  std::vector<world::NamePair> self_collision_pairs() const;
   const std::vector<world::NamePair>& wanted() const { return wanted_; }
   const std::vector<world::NamePair>& unwanted() const { return unwanted_; }
 
@@ -203,6 +215,9 @@ class VirtualSlave {
   const SlaveResult& consistent_after_world(const world::StepResult& r, const Joints& q_cmd,
                                             const Joints& q_before, const Pose& X_WE_before);
   std::string link_label(const std::string& body_name, int* link) const;
+  /// The first self-collision pair closer than the unwanted envelope at the current frames.
+  std::optional<world::NamePair> self_collision() const;
+  std::string describe_self_collision(const world::NamePair& p) const;
 
   robot::RobotModel model_;
   SlaveParams params_;

@@ -141,10 +141,11 @@ void World::rebuild_units() {
   units_.clear();
   auto add_pair = [&](int a, int b, bool wanted) {
     const bool am = bodies_[a].frame >= 0, bm = bodies_[b].frame >= 0;
-    if (am == bm) return;  // not exactly one moving body: inactive
+    if (!am && !bm) return;  // two environment bodies: nothing moves them
+    if (am && bm && (wanted || bodies_[a].frame == bodies_[b].frame)) return;  // see set_monitoring
     if (!am) std::swap(a, b);
     for (const auto& u : units_) {
-      if (u.moving_body == a && u.env_body == b) return;
+      if ((u.moving_body == a && u.env_body == b) || (u.moving_body == b && u.env_body == a)) return;
     }
     for (int pa : bodies_[a].pieces) {
       for (int pb : bodies_[b].pieces) {
@@ -281,7 +282,9 @@ double World::separate(double max_m) {
     double worst_gap = kInf;
     for (std::size_t i = 0; i < units_.size(); ++i) {
       const UnitState& st = state_now_[i];
-      if (!st.exact) continue;
+      // Only E moves here: pairs of two moving bodies are not separated (they then stay in
+      // penetration and separate() reports failure).
+      if (!st.exact || bodies_[units_[i].env_body].frame >= 0) continue;
       const double gap = st.overlapping ? -kInf : st.d - thresholds_[i];
       if (gap < -params_.penetration_tolerance_m && gap < worst_gap) worst_gap = gap, worst = static_cast<int>(i);
     }
@@ -352,15 +355,21 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   const double tol_pen = params_.penetration_tolerance_m;
   const double tol_c = params_.contact_tolerance_m;
   const double margin = tol_c + 1e-9;
+  // Bound on how far each pair's distance can shrink over the step: the moving piece's motion
+  // bound, plus the other piece's when it moves too.
+  auto piece_bound = [&](int body, int shape) {
+    const Body& b = bodies_[body];
+    if (b.frame < 0) return 0.0;
+    const Polyhedron& P = engine_.shape(shape);
+    return motion_bound(twists_[b.frame], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
+  };
+  double moving_bound = 0;
   for (std::size_t i = 0; i < units_.size(); ++i) {
     const Unit& u = units_[i];
-    if (i > 0 && units_[i - 1].moving_shape == u.moving_shape) {  // same moving piece: same bound
-      bounds_[i] = bounds_[i - 1];
-      continue;
+    if (i == 0 || units_[i - 1].moving_shape != u.moving_shape) {  // same moving piece: same bound
+      moving_bound = piece_bound(u.moving_body, u.moving_shape);
     }
-    const Body& b = bodies_[u.moving_body];
-    const Polyhedron& A = engine_.shape(u.moving_shape);
-    bounds_[i] = motion_bound(twists_[b.frame], b.X_FB * A.sphere_center_O(), A.sphere_radius_m());
+    bounds_[i] = moving_bound + piece_bound(u.env_body, u.env_shape);
   }
   // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
   // whose certified lower bound no longer rules out contact within this step's motion.
@@ -424,15 +433,30 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       *valid_model = false;
       return b;
     }
+    // The nearest points ride on their frames (the environment's stays put): gap along the
+    // fixed normal n as both move.
     const int k = bodies_[units_[i].moving_body].frame;
+    const int kb = bodies_[units_[i].env_body].frame;
     const Vector3 n = (st.pB - st.pA) / st.d;
-    const Pose X_ref = s_ref == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_ref));
-    const Vector3 x_F = X_ref.inverse() * st.pA;
+    auto pose_at = [&](int f, double s) {
+      return s == 0 ? X0_[f] : Pose(X0_[f] * exp_se3(twists_[f], s));
+    };
+    const Vector3 x_F = pose_at(k, s_ref).inverse() * st.pA;
+    const Vector3 x_G = kb >= 0 ? Vector3(pose_at(kb, s_ref).inverse() * st.pB) : st.pB;
     const double thr = thresholds_[i];
     auto h = [&](double s) {
-      const Pose X = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
-      return n.dot(st.pB - X * x_F) - thr;
+      const Vector3 pB = kb >= 0 ? Vector3(pose_at(kb, s) * x_G) : st.pB;
+      return n.dot(pB - pose_at(k, s) * x_F) - thr;
     };
+    // Velocity of a point fixed in frame f at x (in f) at parameter s, in W.
+    auto point_velocity = [&](int f, const Vector3& x, double s) -> Vector3 {
+      if (f < 0) return Vector3::Zero();
+      return pose_at(f, s).linear() * (twists_[f].omega.cross(x) + twists_[f].v);
+    };
+    auto point_speed = [&](int f, const Vector3& x) {  // constant along the screw
+      return f < 0 ? 0.0 : (twists_[f].v + twists_[f].omega.cross(x)).norm();
+    };
+    auto angular_speed = [&](int f) { return f < 0 ? 0.0 : twists_[f].omega.norm(); };
     const double delta = 0.25 * tol_pen;
     const double ha = h(a);
     if (ha < -delta) {
@@ -440,8 +464,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       return b;
     }
     {
-      const Pose Xa = a == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], a));
-      const Vector3 vel = Xa.linear() * (twists_[k].omega.cross(x_F) + twists_[k].v);
+      const Vector3 vel = point_velocity(k, x_F, a) - point_velocity(kb, x_G, a);
       const double slope = -n.dot(vel);  // Eq. 8: rate of change of d along the motion
       if (ha <= tol_c && slope < -1e-12 * (1.0 + vel.norm())) {
         // Already at contact and moving in: Eq. 9 gives t ~ 0, unless the gap allows a sliver.
@@ -451,10 +474,10 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     // Cheap exits before sampling. The gap's second derivative is bounded by |omega| |x_dot|
     // (constant speed on a screw), so h stays within that bound * (b-a)^2 / 8 of its chord.
     const double hb = h(b);
-    const double speed = (twists_[k].v + twists_[k].omega.cross(x_F)).norm();
-    const double sag = twists_[k].omega.norm() * speed * (b - a) * (b - a) / 8.0;
+    const double sag = (angular_speed(k) * point_speed(k, x_F) + angular_speed(kb) * point_speed(kb, x_G)) *
+                       (b - a) * (b - a) / 8.0;
     if (hb >= -delta && std::min(ha, hb) > sag) return b;  // no contact within [a, b]
-    if (twists_[k].omega.squaredNorm() == 0.0 && hb < -delta) {
+    if (angular_speed(k) == 0.0 && angular_speed(kb) == 0.0 && hb < -delta) {
       // Pure translation: h is linear and Eq. 9 is exact, t = -(d - eps) / delta_d.
       const double s = a + (b - a) * ha / (ha - hb);
       return h(s) >= 0 ? s : a + (b - a) * std::max(0.0, (ha - 1e-15) / (ha - hb));

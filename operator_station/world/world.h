@@ -89,9 +89,14 @@ class World {
   const std::string& held() const { return held_name_; }
 
   // ---- monitored pairs (§5.6) ----
-  /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). Pairs
-  /// that do not involve exactly one moving body are inactive. @throws std::invalid_argument
-  /// naming an unknown body.
+  /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). A pair
+  /// of two environment bodies is inactive (nothing moves it). A pair of two moving bodies on
+  /// different frames (a held object against an arm link, link against link) is checked when it
+  /// is unwanted, with both bodies moving along their frames' motions; listed as wanted it is
+  /// inactive (contacts and constraints are between a moving body and the environment; a wanted
+  /// pair of moving bodies is e.g. the fingers and the object they hold). Two bodies on the same
+  /// frame never move relative to each other: inactive. @throws std::invalid_argument naming an
+  /// unknown body.
   void set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted);
   /// Default lists: held object vs every environment object is wanted, every other moving body
   /// vs every environment object is unwanted. Used when neither the scene nor set_monitoring
@@ -148,7 +153,7 @@ class World {
     int scene_object = -1;
   };
   struct Unit {  // one monitored piece pair
-    int moving_body = -1, env_body = -1;
+    int moving_body = -1, env_body = -1;  // env_body may move too (unwanted pairs only)
     int moving_shape = -1, env_shape = -1;  // engine handles
     bool wanted = true;
     GjkWarmStart warm;

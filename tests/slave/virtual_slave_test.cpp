@@ -392,5 +392,124 @@ TEST(VirtualSlaveStep, NonFiniteCommandsAreRefusedWithoutMotion) {
   EXPECT_EQ(s->q(), q0);
 }
 
+// ---- self-collision and the held object against the arm ----
+
+robot::RobotModel shipped_puma() {
+  return robot::load_robot_model(std::string(TELEPROG_SOURCE_DIR) + "/configs/robots/puma560.yaml");
+}
+
+// The elbow folded so far that the wrist comes back onto the trunk (found by a seeded search
+// over the joint ranges; link 1's shoulder hub against the wrist housing).
+Joints folded_onto_the_trunk() {
+  Joints q;
+  q << 0, -0.67, 1.46, 0, -0.26, 0;
+  return q;
+}
+
+TEST(VirtualSlaveSelfCollision, ATeleportIntoSelfCollisionIsRejectedNamingBothLinksAndTheArmStays) {
+  VirtualSlave s(world::Scene{}, shipped_puma(), Joints::Zero());
+  try {
+    s.set_joints(folded_onto_the_trunk());
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("link 1 (puma.link1) overlaps link 4 (puma.link4)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(s.q(), Joints::Zero());
+  expect_consistent(s, s.last());
+  EXPECT_THROW(VirtualSlave(world::Scene{}, shipped_puma(), folded_onto_the_trunk()), std::invalid_argument);
+}
+
+TEST(VirtualSlaveSelfCollision, FoldingTheElbowOntoTheTrunkIsRefusedBeforeTheLinksTouch) {
+  Joints q = folded_onto_the_trunk();
+  q(2) = 0.5;  // elbow half folded: clear
+  VirtualSlave s(world::Scene{}, shipped_puma(), q);
+  const SlaveResult* r = nullptr;
+  int steps = 0;
+  for (; steps < 100; ++steps) {  // 0.02 rad elbow steps towards the folded pose
+    q(2) += 0.02;
+    r = &s.step(s.fk_X_WE(q));
+    if (r->frozen()) break;
+    expect_consistent(s, *r);
+  }
+  ASSERT_NE(r, nullptr);
+  ASSERT_EQ(r->status, SlaveStatus::refused_unwanted_collision) << r->message;
+  ASSERT_TRUE(r->alert.has_value());
+  // Both parties are the arm's own bodies, and the message names both.
+  EXPECT_EQ(r->alert->object_1.rfind("puma.", 0), 0u) << r->alert->object_1;
+  EXPECT_EQ(r->alert->object_2.rfind("puma.", 0), 0u) << r->alert->object_2;
+  EXPECT_NE(r->message.find("would hit link"), std::string::npos) << r->message;
+  EXPECT_LT(s.q()(2), folded_onto_the_trunk()(2));
+  // Where the arm stopped, no self-collision pair is inside its envelope.
+  EXPECT_NO_THROW(s.set_joints(s.q()));
+}
+
+TEST(VirtualSlaveSelfCollision, TheForearmHangsBesideThePedestalWithoutTouchingItAnywhereInRange) {
+  // Column radius + forearm radius < shoulder offset d3 (robot/geometry.cpp): checked over 2000
+  // seeded configurations within the limits.
+  const robot::RobotModel m = shipped_puma();
+  VirtualSlave s(world::Scene{}, m, Joints::Zero());
+  const RobotBody* pedestal = nullptr;
+  const RobotBody* forearm = nullptr;
+  for (const auto& b : s.robot_bodies()) {
+    if (b.link == 0) pedestal = &b;
+    if (b.link == 3) forearm = &b;
+  }
+  ASSERT_TRUE(pedestal && forearm);
+  std::mt19937 rng(7);
+  double closest = 1e9;
+  for (int k = 0; k < 2000; ++k) {
+    Joints q;
+    for (int j = 0; j < 6; ++j) {
+      q(j) = std::uniform_real_distribution<double>(m.limits[j].lower_rad, m.limits[j].upper_rad)(rng);
+    }
+    const robot::FkResult fk = robot::forward_kinematics(m, q);
+    const Pose X_W3 = s.X_WB() * fk.X_BL[2];
+    for (const auto& pa : pedestal->pieces) {
+      for (const auto& pb : forearm->pieces) {
+        closest = std::min(closest, world::exact_convex_distance(pa, s.X_WB(), pb, X_W3).distance_m);
+      }
+    }
+  }
+  EXPECT_GT(closest, 0.005);
+}
+
+TEST(VirtualSlaveSelfCollision, AHeldBarCarriedIntoThePedestalIsRefusedNamingTheLinkAndTheBar) {
+  // A 0.7 m bar held across the fingers (along x_W), E pointing down 0.1 m above the floor.
+  world::Scene scene;
+  world::Object bar;
+  bar.name = "bar";
+  bar.shape = world::Polyhedron::box({0.7, 0.02, 0.02});
+  bar.pieces = {bar.shape};
+  bar.fixed = false;
+  bar.movable = true;
+  bar.X_WO = down(0.6, 0, 0.1);
+  scene.objects.push_back(bar);
+  const robot::RobotModel m = shipped_puma();
+  VirtualSlave probe(scene, m, Joints::Zero());
+  const auto q0 = probe.ik(down(0.6, 0, 0.1), "rdn");
+  ASSERT_TRUE(q0.has_value());
+  VirtualSlave s(scene, m, *q0);
+  s.attach("bar");
+  // Towards the robot in 5 mm steps: the bar's near end (0.35 m from E) reaches the pedestal
+  // (radius 0.085 m) when E is at x ~ 0.435.
+  const SlaveResult* r = nullptr;
+  double x = 0.6;
+  while (x > 0.3) {
+    x -= 0.005;
+    r = &s.step(down(x, 0, 0.1));
+    if (r->frozen()) break;
+  }
+  ASSERT_NE(r, nullptr);
+  ASSERT_EQ(r->status, SlaveStatus::refused_unwanted_collision) << r->message;
+  EXPECT_EQ(r->alert->object_1, "puma.link0");
+  EXPECT_EQ(r->alert->object_2, "bar");
+  EXPECT_EQ(r->alert->link, 0);
+  EXPECT_NE(r->message.find("link 0 (puma.link0) would hit 'bar'"), std::string::npos) << r->message;
+  EXPECT_NEAR(s.X_WE().translation().x(), 0.085 + 0.35, 0.006);
+  EXPECT_FALSE(r->penetration);
+}
+
 }  // namespace
 }  // namespace teleprog::slave

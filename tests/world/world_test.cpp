@@ -252,6 +252,80 @@ TEST(WorldSeparate, NoTranslationWithinTheLimitLeavesTheBlockWhereItWasAndSaysSo
   EXPECT_TRUE(w.evaluate().penetration);
 }
 
+// Two moving bodies (a held block on E, a stand-in arm link on its own frame): an unwanted pair
+// checked with both moving, so that approaching each other counts both motions.
+struct TwoMovers {
+  World w;
+  World::FrameId link_frame;
+  explicit TwoMovers(bool pair_wanted)
+      : w(table_wall_block(make({0, 0, 0.3})), WorldParams{}, make({0, 0, 0.3})) {
+    w.grasp("block");  // block faces at x = +-0.05
+    link_frame = w.add_frame("link_frame", make({0.2, 0, 0.3}));  // link faces at x = 0.15, 0.25
+    w.add_moving_body("link", link_frame, Pose::Identity(), {Polyhedron::box({0.1, 0.1, 0.1})});
+    const std::vector<NamePair> pair{{"link", "block"}};
+    w.set_monitoring(pair_wanted ? pair : std::vector<NamePair>{},
+                     pair_wanted ? std::vector<NamePair>{} : pair);
+  }
+  double gap() const {  // exact, independent of the World's certified path
+    const int a = w.find_body("link"), b = w.find_body("block");
+    return exact_convex_distance(w.body_shape(a), w.body_pose(a), w.body_shape(b), w.body_pose(b)).distance_m;
+  }
+};
+
+TEST(WorldMovingPairs, BodiesClosingTheGapFromBothSidesAreRefusedWhenTheirMotionsTogetherCollide) {
+  TwoMovers m(false);
+  // Gap 0.1 m: each moving 0.04 m towards the other leaves 0.02 m; each of these motions alone
+  // would be allowed, and so are both together.
+  const StepResult& ok = m.w.step(make({0.04, 0, 0.3}), {make({0.16, 0, 0.3})});
+  EXPECT_EQ(ok.status, StepStatus::ok);
+  EXPECT_NEAR(m.gap(), 0.02, 1e-12);
+  // Now 0.02 m apart: 0.015 m each way would leave -0.01 m. Only the sum of both motions
+  // collides; the step is refused naming both, nothing moves.
+  const Pose X_WE = m.w.X_WE(), X_WL = m.w.frame_pose(m.link_frame);
+  const StepResult& r = m.w.step(make({0.055, 0, 0.3}), {make({0.145, 0, 0.3})});
+  EXPECT_EQ(r.status, StepStatus::refused_unwanted_collision);
+  EXPECT_EQ(r.blocking_1, "link");
+  EXPECT_EQ(r.blocking_2, "block");
+  EXPECT_TRUE(m.w.X_WE().isApprox(X_WE, 0.0));
+  EXPECT_TRUE(m.w.frame_pose(m.link_frame).isApprox(X_WL, 0.0));
+  // Moving together (same translation) keeps the gap: allowed however far.
+  const StepResult& along = m.w.step(make({0.14, 0, 0.3}), {make({0.26, 0, 0.3})});
+  EXPECT_EQ(along.status, StepStatus::ok);
+  EXPECT_NEAR(m.gap(), 0.02, 1e-12);
+}
+
+TEST(WorldMovingPairs, ALinkTurningIntoTheHeldBlockIsRefusedBeforeItsCornerReachesTheBlock) {
+  TwoMovers m(false);
+  // The link turns about its own far edge (x = 0.25, z = 0.25): its near top corner swings down
+  // and in; the block moves 0.09 m towards it at the same time. Alone, the turn clears.
+  auto turned = [](double angle) {
+    const Pose X_pivot = make({0.25, 0, 0.25});
+    return Pose(X_pivot * make({0, 0, 0}, {0, angle, 0}) * X_pivot.inverse() * make({0.2, 0, 0.3}));
+  };
+  const StepResult& r = m.w.step(make({0.09, 0, 0.3}), {turned(-0.6)});
+  EXPECT_EQ(r.status, StepStatus::refused_unwanted_collision);
+  EXPECT_FALSE(r.penetration);
+  const StepResult& alone = m.w.step(make({0, 0, 0.3}), {turned(-0.6)});
+  EXPECT_EQ(alone.status, StepStatus::ok);
+  EXPECT_FALSE(alone.penetration);
+  EXPECT_GT(m.gap(), m.w.params().unwanted_epsilon_m);
+}
+
+TEST(WorldMovingPairs, AWantedPairOfTwoMovingBodiesAndBodiesOnOneFrameAreNotChecked) {
+  // Wanted: e.g. the fingers and the object they hold; contacts are against the environment.
+  TwoMovers m(true);
+  const StepResult& r = m.w.step(make({0.06, 0, 0.3}), {make({0.14, 0, 0.3})});
+  EXPECT_EQ(r.status, StepStatus::ok);
+  EXPECT_TRUE(r.contacts.empty());
+  // Two bodies riding on E never move relative to each other: an unwanted pair of them is
+  // inactive (it would otherwise freeze every motion of a grasped object touching the palm).
+  World w(table_wall_block(make({0, 0, 0.3})), WorldParams{}, make({0, 0, 0.3}));
+  w.grasp("block");
+  w.add_moving_body("palm", World::kEndEffector, make({0, 0, 0.1}), {Polyhedron::box({0.1, 0.1, 0.1})});
+  w.set_monitoring({{"block", "table"}}, {{"palm", "block"}});
+  EXPECT_EQ(w.step(make({0.1, 0, 0.2})).status, StepStatus::ok);
+}
+
 TEST(WorldMonitoring, UnknownNamesInTheCollisionListsAreRejected) {
   World w(table_wall_block(make({0, 0, 0.2})), WorldParams{}, make({0, 0, 0.2}));
   try {
