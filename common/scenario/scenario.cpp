@@ -3,6 +3,7 @@
 #include "common/robot/kinematics.h"
 #include "common/robot/limits.h"
 
+#include "common/geometry/convex_decomposition.h"
 #include "common/geometry/mesh_file.h"
 #include "common/geometry/rpy.h"
 
@@ -192,6 +193,26 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
   return shape;
 }
 
+// The exact convex decomposition of a mesh given without `pieces:` (a convex mesh not declared
+// convex gives its single piece).
+std::vector<Shape> decompose(const Shape& shape, const config::Node& node) {
+  std::vector<Shape> pieces;
+  try {
+    for (auto& piece : geometry::convex_decomposition(shape.vertices_m, shape.faces)) {
+      Shape s;
+      s.type = ShapeType::kConvex;
+      s.vertices_m = std::move(piece.vertices);
+      s.convex = true;
+      s.X_OS = shape.X_OS;
+      pieces.push_back(std::move(s));
+    }
+  } catch (const geometry::ConvexDecompositionError& e) {
+    node.fail(std::string("the shape is not convex and its automatic convex decomposition failed: ") +
+              e.what() + "; give its convex pieces in 'pieces'");
+  }
+  return pieces;
+}
+
 Object parse_object(const config::Node& o, const std::string& base_dir) {
   o.check_keys({"name", "shape", "pieces", "pose", "fixed", "movable", "pushable", "friction",
                 "mass_kg"});
@@ -212,7 +233,7 @@ Object parse_object(const config::Node& o, const std::string& base_dir) {
       obj.pieces.push_back(std::move(piece));
     }
   } else if (!obj.shape.convex) {
-    o["shape"].fail("the shape is not convex: give its convex decomposition in 'pieces'");
+    obj.pieces = decompose(obj.shape, o["shape"]);
   }
   obj.fixed = o.optional<bool>("fixed", true);
   obj.movable = o.optional<bool>("movable", false);

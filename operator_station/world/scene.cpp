@@ -1,5 +1,7 @@
 #include "operator_station/world/scene.h"
 
+#include "common/geometry/convex_decomposition.h"
+
 #include "common/geometry/mesh_file.h"
 #include "common/geometry/pose.h"
 
@@ -93,6 +95,22 @@ ShapeSpec parse_shape(const config::Node& node, const std::string& base_dir) {
   return spec;
 }
 
+// The exact convex decomposition of a non-convex shape given without `pieces:`.
+std::vector<Polyhedron> decompose(const Polyhedron& shape, const config::Node& node) {
+  std::vector<std::vector<int>> loops;
+  for (const auto& f : shape.faces()) loops.push_back(f.loop);
+  std::vector<Polyhedron> pieces;
+  try {
+    for (const auto& piece : geometry::convex_decomposition(shape.vertices(), loops)) {
+      pieces.push_back(Polyhedron::convex_hull(piece.vertices, false));
+    }
+  } catch (const std::exception& e) {  // ConvexDecompositionError, PolyhedronError
+    node.fail(std::string("the shape is not convex and its automatic convex decomposition failed: ") +
+              e.what() + "; give its convex pieces in 'pieces'");
+  }
+  return pieces;
+}
+
 std::vector<NamePair> parse_pairs(const config::Node& root, const std::string& key) {
   std::vector<NamePair> pairs;
   if (!root.has(key)) return pairs;
@@ -158,7 +176,7 @@ Scene load_scene(const config::Node& root, const std::string& base_dir) {
                     std::to_string(obj.shape.volume_m3()) + " m^3");
       }
     } else if (!obj.shape.is_convex()) {
-      o["shape"].fail("the shape is not convex: give its convex decomposition in 'pieces'");
+      obj.pieces = decompose(obj.shape, o["shape"]);
     } else {
       obj.pieces.push_back(obj.shape);
     }

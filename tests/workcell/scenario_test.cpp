@@ -156,9 +156,36 @@ TEST(Scenario, MissingRobotFileIsAnError) {
             "s.yaml:1:8: robot: cannot read robot file '" + kRobotDir + "/nope.yaml'");
 }
 
-TEST(Scenario, NonConvexMeshWithoutPiecesIsAnError) {
-  EXPECT_EQ(error_of("robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], faces: [[0,2,1],[0,1,3],[0,3,2],[1,2,3]]}\n"),
-            "s.yaml:5:14: scene.objects[0].shape: the shape is not convex: give its convex decomposition in 'pieces'");
+TEST(Scenario, ANonConvexMeshWithoutPiecesIsDecomposedIntoConvexPieces) {
+  // An L-shaped prism (2 x 2 x 1 minus a 1 x 1 x 1 corner), not declared convex, no pieces.
+  const Scenario sc = parse(
+      "robot: puma560.yaml\nscene:\n  objects:\n    - name: l\n      shape:\n        type: mesh\n"
+      "        vertices_m: [[0,0,0],[2,0,0],[2,1,0],[1,1,0],[1,2,0],[0,2,0],"
+      "[0,0,1],[2,0,1],[2,1,1],[1,1,1],[1,2,1],[0,2,1]]\n"
+      "        faces: [[0,5,4,3,2,1],[6,7,8,9,10,11],[0,1,7,6],[1,2,8,7],[2,3,9,8],[3,4,10,9],"
+      "[4,5,11,10],[5,0,6,11]]\n"
+      "        pose: {xyz_m: [0, 0, 0.5]}\n");
+  const auto parts = sc.objects[0].convex_parts();
+  ASSERT_EQ(parts.size(), 2u);
+  for (const auto& p : parts) {
+    EXPECT_EQ(p.type, ShapeType::kConvex);
+    EXPECT_TRUE(p.convex);
+    EXPECT_GE(p.vertices_m.size(), 8u);  // each piece a box here
+  }
+  // The pieces keep the shape's pose: every corner in O lies within z in [0.5, 1.5].
+  for (const auto& p : parts) {
+    for (const auto& v : p.vertices_in_object()) {
+      EXPECT_GE(v.z(), 0.5 - 1e-12);
+      EXPECT_LE(v.z(), 1.5 + 1e-12);
+    }
+  }
+}
+
+TEST(Scenario, AnOpenMeshWithoutPiecesIsAnErrorNamingTheShape) {
+  EXPECT_EQ(error_of("robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], faces: [[0,2,1],[0,1,3],[0,3,2]]}\n"),
+            "s.yaml:5:14: scene.objects[0].shape: the shape is not convex and its automatic convex "
+            "decomposition failed: convex decomposition: a closed mesh needs at least 4 vertices and 4 "
+            "faces; give its convex pieces in 'pieces'");
 }
 
 TEST(Scenario, MeshFaceIndexOutOfRangeIsAnError) {

@@ -134,16 +134,58 @@ TEST(SceneLoad, AConvexDeclarationThatIsNotConvexIsRejected) {
       "        faces: [[0,5,4,3,2,1],[6,7,8,9,10,11],[0,1,7,6],[1,2,8,7],[2,3,9,8],[3,4,10,9],"
       "[4,5,11,10],[5,0,6,11]]\n";
   expect_rejected(l_shape, "objects[0].shape.convex", "declared convex but is not");
-  // The same without the declaration needs a convex decomposition ...
+  // The same without the declaration is decomposed automatically (two boxes of 2 and 1 m^3) ...
   std::string undeclared = l_shape;
   undeclared.erase(undeclared.find("        convex: true\n"), 21);
-  expect_rejected(undeclared, "objects[0].shape", "give its convex decomposition in 'pieces'");
-  // ... and loads with one.
+  const Scene automatic = load_text(undeclared);
+  ASSERT_EQ(automatic.objects[0].pieces.size(), 2u);
+  double volume = 0;
+  for (const auto& p : automatic.objects[0].pieces) {
+    EXPECT_TRUE(p.is_convex());
+    volume += p.volume_m3();
+  }
+  EXPECT_NEAR(volume, 3.0, 1e-9);
+  EXPECT_FALSE(automatic.objects[0].shape.is_convex());
+  // ... and loads with given pieces too.
   const Scene s = load_text(undeclared +
                             "      pieces:\n        - {type: box, size_m: [2, 1, 1], pose: {xyz_m: [1, 0.5, 0.5]}}\n"
                             "        - {type: box, size_m: [1, 1, 1], pose: {xyz_m: [0.5, 1.5, 0.5]}}\n");
   EXPECT_EQ(s.objects[0].pieces.size(), 2u);
   EXPECT_FALSE(s.objects[0].shape.is_convex());
+}
+
+TEST(SceneLoad, AnAutomaticallyDecomposedBracketStopsABlockExactlyLikeItsDeclaredPieces) {
+  // The L-bracket mesh (foot 100 x 20 x 10 mm along x, upright 10 x 20 x 100 mm at x < 10 mm),
+  // with and without its declared pieces; a 10 mm cube held above the foot next to the upright
+  // is lowered diagonally (towards the upright too): both worlds stop it at the same fraction
+  // with the same contacts.
+  const std::string head = std::string("scene:\n  objects:\n    - name: bracket\n      shape: {type: mesh, file: ") +
+                           TELEPROG_SOURCE_DIR + "/scenarios/examples/meshes/bracket.obj, scale: 0.001}\n";
+  const std::string declared =
+      head + "      pieces:\n"
+             "        - {type: box, size_m: [0.1, 0.02, 0.01], pose: {xyz_m: [0.05, 0.01, 0.005]}}\n"
+             "        - {type: box, size_m: [0.01, 0.02, 0.09], pose: {xyz_m: [0.005, 0.01, 0.055]}}\n";
+  const std::string cube = "    - {name: cube, shape: {type: box, size_m: [0.01, 0.01, 0.01]}, "
+                           "pose: {xyz_m: [0.03, 0.01, 0.04]}, movable: true}\n";
+  Scene automatic = load_text(head + cube);
+  ASSERT_EQ(automatic.objects[0].pieces.size(), 2u);
+  Scene given = load_text(declared + cube);
+  std::vector<StepResult> results;
+  for (Scene* scene : {&automatic, &given}) {
+    const Pose X_WE = scene->objects[1].X_WO;
+    World w(*scene, WorldParams{}, X_WE);
+    w.grasp("cube");
+    Pose target = X_WE;
+    target.translation() += Vector3(-0.03, 0, -0.04);  // cube face reaches x = 0.01 before z = 0.01
+    results.push_back(w.step(target));
+  }
+  EXPECT_EQ(results[0].status, StepStatus::stopped_at_contact);
+  EXPECT_NEAR(results[0].fraction, results[1].fraction, 1e-12);
+  EXPECT_NEAR(results[0].fraction, (0.015 - 1e-4) / 0.03, 1e-9);  // the upright at x = 0.01
+  ASSERT_EQ(results[0].contacts.size(), results[1].contacts.size());
+  for (std::size_t i = 0; i < results[0].contacts.size(); ++i) {
+    EXPECT_EQ(results[0].contacts[i].type, results[1].contacts[i].type);
+  }
 }
 
 TEST(SceneLoad, PiecesThatDoNotCoverTheShapeAreRejected) {
