@@ -356,20 +356,21 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   const double tol_c = params_.contact_tolerance_m;
   const double margin = tol_c + 1e-9;
   // Bound on how far each pair's distance can shrink over the step: the moving piece's motion
-  // bound, plus the other piece's when it moves too.
-  auto piece_bound = [&](int body, int shape) {
-    const Body& b = bodies_[body];
-    if (b.frame < 0) return 0.0;
-    const Polyhedron& P = engine_.shape(shape);
-    return motion_bound(twists_[b.frame], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
-  };
-  double moving_bound = 0;
+  // bound, plus the other piece's when it moves too. Once per moving piece (a piece's engine
+  // handle belongs to one body), not once per pair.
+  piece_bounds_.assign(engine_.shape_count(), 0.0);
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) {
+      const Polyhedron& P = engine_.shape(h);
+      piece_bounds_[static_cast<std::size_t>(h)] =
+          motion_bound(twists_[b.frame], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
+    }
+  }
   for (std::size_t i = 0; i < units_.size(); ++i) {
     const Unit& u = units_[i];
-    if (i == 0 || units_[i - 1].moving_shape != u.moving_shape) {  // same moving piece: same bound
-      moving_bound = piece_bound(u.moving_body, u.moving_shape);
-    }
-    bounds_[i] = moving_bound + piece_bound(u.env_body, u.env_shape);
+    bounds_[i] = piece_bounds_[static_cast<std::size_t>(u.moving_shape)] +
+                 piece_bounds_[static_cast<std::size_t>(u.env_shape)];  // 0 for a static piece
   }
   // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
   // whose certified lower bound no longer rules out contact within this step's motion.

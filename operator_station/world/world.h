@@ -191,6 +191,7 @@ class World {
   std::vector<Pose> X0_, X1_, Xs_;
   std::vector<UnitState> s_lo_, s_try_, s_hi_;
   std::vector<double> thresholds_, bounds_;
+  std::vector<double> piece_bounds_;  // per engine shape handle: this step's motion bound
   std::vector<char> near_;
   std::vector<Contact> scratch_contacts_;
   StepResult result_;

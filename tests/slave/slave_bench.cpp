@@ -4,7 +4,9 @@
 //  (a) a held block sliding +-0.1 mm in contact with a table and a wall (two face/face contacts);
 //  (b) the 30-object / 500-vertex field of tests/world/world_bench.cpp (bench_scenes.h), the held
 //      cube lifted 0.2 mm off obj0 and pressed back (every other step stops at contact, which adds
-//      the IK/FK re-solve and certification of the achieved pose).
+//      the IK/FK re-solve and certification of the achieved pose); and the same World step alone,
+//      without the kinematics (the "one world step": collision check + contact
+//      determination), with the real PUMA bodies.
 // Run: build-slave/bin/tp_slave_bench   (one core; counters in microseconds)
 #include "operator_station/slave/virtual_slave.h"
 
@@ -150,6 +152,67 @@ void BM_SlaveStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   run(state, *v, E0, 2e-4);
 }
 
+// (b) without the kinematics: the World step alone (collision check + contact determination)
+// with the same real PUMA link, gripper and held-block bodies, monitoring lists and commands; the
+// link and finger frames of each command are solved beforehand (IK + FK, outside the timing).
+void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
+  Pose E0;
+  auto v = make_b(&E0);
+  const world::World& vw = v->world();
+  Pose X_block;
+  World w(test::random_object_field(&X_block), vw.params(), vw.X_WE());
+  std::vector<int> frame_of_body;
+  for (int f = 1; f < 10; ++f) w.add_frame("F" + std::to_string(f), vw.frame_pose(f));
+  for (const auto& b : v->robot_bodies()) w.add_moving_body(b.name, b.frame, Pose::Identity(), b.pieces);
+  w.grasp("block");
+  w.set_monitoring(v->wanted(), v->unwanted());
+  // Commands: E lifted (+0.2 mm) and pressed back (-0.05 mm), y dithered by 0.1 mm, as in run().
+  std::vector<std::pair<Pose, std::vector<Pose>>> commands;
+  for (const double phase : {1.0, -1.0}) {
+    Pose cmd = E0;
+    cmd.translation().y() += 1e-4 * phase;
+    cmd.translation().z() += phase > 0 ? 2e-4 : -0.5e-4;
+    const auto q = v->ik(cmd, "rdn");
+    if (!q) throw std::runtime_error("bench (b, world): command not reachable");
+    v->set_joints(*q);
+    std::vector<Pose> frames;
+    for (int f = 1; f < 10; ++f) frames.push_back(v->world().frame_pose(f));
+    commands.emplace_back(cmd, frames);
+  }
+  w.record_queries(true);
+  const DistanceEngine& engine = w.distance_engine();
+  std::vector<double> step_us, bare_us;
+  long long i = 0, stopped = 0, refused = 0;
+  for (auto _ : state) {
+    const auto& c = commands[static_cast<std::size_t>(i % 2)];
+    const auto t0 = Clock::now();
+    const StepResult& r = w.step(c.first, c.second);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(r.fraction);
+    stopped += r.status == StepStatus::stopped_at_contact ? 1 : 0;
+    refused += r.status == StepStatus::refused_unwanted_collision ? 1 : 0;
+    Eigen::Vector3d pa, pb;
+    double sink = 0;
+    const auto t2 = Clock::now();
+    for (const auto& q : w.last_queries()) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
+    const auto t3 = Clock::now();
+    benchmark::DoNotOptimize(sink);
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    state.SetIterationTime(us * 1e-6);
+    step_us.push_back(us);
+    bare_us.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    ++i;
+  }
+  state.counters["step_median_us"] = percentile(step_us, 0.5);
+  state.counters["step_p99_us"] = percentile(step_us, 0.99);
+  state.counters["bare_fcl_median_us"] = percentile(bare_us, 0.5);
+  state.counters["bare_fcl_p99_us"] = percentile(bare_us, 0.99);
+  state.counters["ratio_median"] = percentile(step_us, 0.5) / std::max(1e-3, percentile(bare_us, 0.5));
+  state.counters["ratio_p99"] = percentile(step_us, 0.99) / std::max(1e-3, percentile(bare_us, 0.99));
+  state.counters["steps_stopped"] = static_cast<double>(stopped);
+  state.counters["steps_refused"] = static_cast<double>(refused);
+}
+
 // Context: the kinematics alone (slave_step on the current branch + FK of every link frame);
 // argument 0: SlaveMethod::kAuto (DLS for small steps, the default), 1: kAnalytic.
 void BM_IkPlusFkOnly(benchmark::State& state) {
@@ -182,6 +245,7 @@ void BM_IkPlusFkOnly(benchmark::State& state) {
 
 BENCHMARK(BM_SlaveStepBlockTableWall)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SlaveStep30ObjectsPumaGripperBlock)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WorldStep30ObjectsPumaGripperBlock)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IkPlusFkOnly)->Arg(0)->Arg(1)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
