@@ -130,6 +130,8 @@ class World {
   const Polyhedron& body_shape(int body) const { return bodies_.at(body).shape; }
   int find_body(const std::string& name) const;
   const DistanceEngine& distance_engine() const { return engine_; }
+  /// Active monitored piece pairs (after the last step's rebuild of the lists).
+  std::size_t monitored_piece_pairs() const { return units_.size(); }
 
   /// Narrow-phase pairs of the last step with their poses (for benchmarks: the same FCL calls).
   struct PairPose {

@@ -211,6 +211,8 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   state.counters["ratio_p99"] = percentile(step_us, 0.99) / std::max(1e-3, percentile(bare_us, 0.99));
   state.counters["steps_stopped"] = static_cast<double>(stopped);
   state.counters["steps_refused"] = static_cast<double>(refused);
+  state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());
+  state.counters["fcl_calls_per_step"] = static_cast<double>(w.last_queries().size());
 }
 
 // Context: the kinematics alone (slave_step on the current branch + FK of every link frame);
