@@ -5,6 +5,7 @@ name: bracket_example
 description: A concave mesh (L-bracket, OBJ in millimetres) with declared convex pieces
 robot:
   file: ../../configs/robots/puma560.yaml
+  base_pose: {xyz_m: [-1.2, 0.0, 0.0]}         # beside the table (x from -0.6), clear of it at qz
 scene:
   objects:
     - name: table
