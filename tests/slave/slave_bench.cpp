@@ -11,6 +11,7 @@
 #include "operator_station/slave/virtual_slave.h"
 
 #include "../world/bench_scenes.h"
+#include "../world/bench_timing.h"
 
 #include <benchmark/benchmark.h>
 
@@ -24,12 +25,8 @@ using namespace teleprog;
 using namespace teleprog::world;
 using slave::SlaveStatus;
 using slave::VirtualSlave;
-using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+using Clock = test::BenchClock;
+using test::percentile;
 
 Pose down(const Vector3& p) {
   Pose X = Pose::Identity();
@@ -96,7 +93,7 @@ std::unique_ptr<VirtualSlave> make_b(Pose* E0) {
 void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_m) {
   v.record_queries(true);
   const DistanceEngine& engine = v.world().distance_engine();
-  std::vector<double> step_us, bare_us;
+  test::StepTimings timings;
   long long i = 0;
   double counts[8] = {};
   std::size_t contacts = 0;
@@ -113,24 +110,10 @@ void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_
     counts[static_cast<int>(r.status)]++;
     contacts = r.contacts.size();
     queries += static_cast<double>(v.last_queries().size());
-    Eigen::Vector3d pa, pb;
-    double sink = 0;
-    const auto t2 = Clock::now();
-    for (const auto& q : v.last_queries()) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
-    const auto t3 = Clock::now();
-    benchmark::DoNotOptimize(sink);
-    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    state.SetIterationTime(us * 1e-6);
-    step_us.push_back(us);
-    bare_us.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    timings.add(state, test::micros(t0, t1), engine, v.last_queries());
     ++i;
   }
-  state.counters["step_median_us"] = percentile(step_us, 0.5);
-  state.counters["step_p99_us"] = percentile(step_us, 0.99);
-  state.counters["bare_fcl_median_us"] = percentile(bare_us, 0.5);
-  state.counters["bare_fcl_p99_us"] = percentile(bare_us, 0.99);
-  state.counters["ratio_median"] = percentile(step_us, 0.5) / std::max(1e-3, percentile(bare_us, 0.5));
-  state.counters["ratio_p99"] = percentile(step_us, 0.99) / std::max(1e-3, percentile(bare_us, 0.99));
+  timings.report(state);
   state.counters["fcl_calls_per_step"] = queries / static_cast<double>(std::max<long long>(1, i));
   state.counters["contacts"] = static_cast<double>(contacts);
   state.counters["steps_ok"] = counts[static_cast<int>(SlaveStatus::ok)];
@@ -161,7 +144,6 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   const world::World& vw = v->world();
   Pose X_block;
   World w(test::random_object_field(&X_block), vw.params(), vw.X_WE());
-  std::vector<int> frame_of_body;
   for (int f = 1; f < 10; ++f) w.add_frame("F" + std::to_string(f), vw.frame_pose(f));
   for (const auto& b : v->robot_bodies()) w.add_moving_body(b.name, b.frame, Pose::Identity(), b.pieces);
   w.grasp("block");
@@ -181,7 +163,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   }
   w.record_queries(true);
   const DistanceEngine& engine = w.distance_engine();
-  std::vector<double> step_us, bare_us;
+  test::StepTimings timings;
   long long i = 0, stopped = 0, refused = 0;
   for (auto _ : state) {
     const auto& c = commands[static_cast<std::size_t>(i % 2)];
@@ -191,24 +173,10 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     benchmark::DoNotOptimize(r.fraction);
     stopped += r.status == StepStatus::stopped_at_contact ? 1 : 0;
     refused += r.status == StepStatus::refused_unwanted_collision ? 1 : 0;
-    Eigen::Vector3d pa, pb;
-    double sink = 0;
-    const auto t2 = Clock::now();
-    for (const auto& q : w.last_queries()) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
-    const auto t3 = Clock::now();
-    benchmark::DoNotOptimize(sink);
-    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    state.SetIterationTime(us * 1e-6);
-    step_us.push_back(us);
-    bare_us.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
   }
-  state.counters["step_median_us"] = percentile(step_us, 0.5);
-  state.counters["step_p99_us"] = percentile(step_us, 0.99);
-  state.counters["bare_fcl_median_us"] = percentile(bare_us, 0.5);
-  state.counters["bare_fcl_p99_us"] = percentile(bare_us, 0.99);
-  state.counters["ratio_median"] = percentile(step_us, 0.5) / std::max(1e-3, percentile(bare_us, 0.5));
-  state.counters["ratio_p99"] = percentile(step_us, 0.99) / std::max(1e-3, percentile(bare_us, 0.99));
+  timings.report(state);
   state.counters["steps_stopped"] = static_cast<double>(stopped);
   state.counters["steps_refused"] = static_cast<double>(refused);
   state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());

@@ -6,6 +6,7 @@
 // Run: build-world/bin/tp_world_bench   (one core; counters in microseconds)
 #include "operator_station/world/world.h"
 #include "bench_scenes.h"
+#include "bench_timing.h"
 #include "test_shapes.h"
 
 #include <benchmark/benchmark.h>
@@ -17,12 +18,8 @@ namespace {
 
 using namespace teleprog::world;
 using test::make;
-using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+using Clock = test::BenchClock;
+using test::percentile;
 
 struct Bench {
   std::unique_ptr<World> world;
@@ -73,7 +70,7 @@ Bench make_b() {
 void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
   World& w = *b.world;
   w.record_queries(true);
-  std::vector<double> step_us, bare_us, all_us;
+  test::StepTimings timings;
   std::vector<Pose> link_cmd(b.links.size());
   const DistanceEngine& engine = w.distance_engine();
   long long i = 0;
@@ -99,25 +96,10 @@ void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
     contacts = r.contacts.size();
     status_count[static_cast<int>(r.status)]++;
     queries = r.distance_queries;
-    // The same FCL calls, bare.
-    Eigen::Vector3d pa, pb;
-    double sink = 0;
-    const auto t2 = Clock::now();
-    for (const auto& q : w.last_queries()) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
-    const auto t3 = Clock::now();
-    benchmark::DoNotOptimize(sink);
-    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    state.SetIterationTime(us * 1e-6);
-    step_us.push_back(us);
-    bare_us.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
   }
-  state.counters["step_median_us"] = percentile(step_us, 0.5);
-  state.counters["step_p99_us"] = percentile(step_us, 0.99);
-  state.counters["bare_fcl_median_us"] = percentile(bare_us, 0.5);
-  state.counters["bare_fcl_p99_us"] = percentile(bare_us, 0.99);
-  state.counters["ratio_median"] = percentile(step_us, 0.5) / percentile(bare_us, 0.5);
-  state.counters["ratio_p99"] = percentile(step_us, 0.99) / percentile(bare_us, 0.99);
+  timings.report(state);
   state.counters["fcl_calls_per_step"] = queries;
   state.counters["contacts"] = static_cast<double>(contacts);
   state.counters["steps_ok"] = status_count[0];
