@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -194,8 +195,67 @@ void World::rebuild_units() {
   thresholds_.assign(n, 0);
   bounds_.assign(n, 0);
   near_.assign(n, 0);
+  parked_.assign(n, 0);
+  park_lb_.assign(n, 0);
+  park_travel_.assign(n, 0);
+  park_key_.assign(n, 0);
+  piece_travel_.assign(engine_.shape_count(), 0.0);
+  piece_bounds_.assign(engine_.shape_count(), 0.0);
+  parked_heaps_.assign(engine_.shape_count(), {});
+  activate_all();
   state_now_valid_ = false;
   units_dirty_ = false;
+}
+
+void World::activate_all() {
+  active_.resize(units_.size());
+  for (std::size_t i = 0; i < units_.size(); ++i) active_[i] = i;
+  std::fill(parked_.begin(), parked_.end(), 0);
+  for (auto& h : parked_heaps_) h.clear();
+}
+
+// Precondition: the unit's state is not exact and st.lb is a certified lower bound at the
+// current configuration, whose piece travel is piece_travel_.
+void World::park(int i) {
+  const Unit& u = units_[static_cast<std::size_t>(i)];
+  const auto k = static_cast<std::size_t>(i);
+  const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+  const double travel = piece_travel_[static_cast<std::size_t>(u.moving_shape)];
+  parked_[k] = 1;
+  park_lb_[k] = state_now_[k].lb;
+  park_travel_[k] = travel;
+  // Active again once lb - (travel since parking) <= eps + this step's bound + margin, i.e.
+  // when travel + this step's bound reaches the key.
+  park_key_[k] = park_lb_[k] + travel - eps - (params_.contact_tolerance_m + 1e-9);
+  auto& heap = parked_heaps_[static_cast<std::size_t>(u.moving_shape)];
+  heap.push_back({park_key_[k], i});
+  std::push_heap(heap.begin(), heap.end(), std::greater<Parked>());
+}
+
+// Moves the parked units that this step's motion could bring within reach back to active_, with
+// their lower bound decayed by the travel since parking. Needs piece_bounds_ of this step.
+void World::wake_parked() {
+  bool woke = false;
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) {
+      auto& heap = parked_heaps_[static_cast<std::size_t>(h)];
+      const double reach = piece_travel_[static_cast<std::size_t>(h)] + piece_bounds_[static_cast<std::size_t>(h)];
+      while (!heap.empty() && heap.front().key <= reach) {
+        const Parked top = heap.front();
+        std::pop_heap(heap.begin(), heap.end(), std::greater<Parked>());
+        heap.pop_back();
+        const auto k = static_cast<std::size_t>(top.unit);
+        if (!parked_[k] || park_key_[k] != top.key) continue;  // stale entry
+        parked_[k] = 0;
+        state_now_[k].exact = false;
+        state_now_[k].lb = park_lb_[k] - (piece_travel_[static_cast<std::size_t>(h)] - park_travel_[k]);
+        active_.push_back(k);
+        woke = true;
+      }
+    }
+  }
+  if (woke) std::sort(active_.begin(), active_.end());
 }
 
 Pose World::piece_pose(int body, const std::vector<Pose>& X_WF) const {
@@ -212,7 +272,7 @@ Pose World::body_pose(int body) const {
 // motion bound) or only the near ones.
 void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all) {
   const double margin = params_.contact_tolerance_m + 1e-9;
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  for (const std::size_t i : active_) {
     if (!all && !near_[i]) continue;
     Unit& u = units_[i];
     const Pose XA = piece_pose(u.moving_body, X_WF);
@@ -255,6 +315,7 @@ const StepResult& World::evaluate() {
   X0_.resize(nf);
   for (std::size_t k = 0; k < nf; ++k) X0_[k] = frames_[k].X_WF;
   std::fill(bounds_.begin(), bounds_.end(), 0.0);
+  activate_all();
   evaluate_units(X0_, state_now_, true);
   state_now_valid_ = true;
   for (std::size_t i = 0; i < units_.size(); ++i) {
@@ -358,7 +419,6 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   // Bound on how far each pair's distance can shrink over the step: the moving piece's motion
   // bound, plus the other piece's when it moves too. Once per moving piece (a piece's engine
   // handle belongs to one body), not once per pair.
-  piece_bounds_.assign(engine_.shape_count(), 0.0);
   for (const Body& b : bodies_) {
     if (b.frame < 0) continue;
     for (int h : b.pieces) {
@@ -367,10 +427,15 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
           motion_bound(twists_[b.frame], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
     }
   }
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  if (!state_now_valid_) {
+    activate_all();
+  } else {
+    wake_parked();
+  }
+  for (const std::size_t i : active_) {
     const Unit& u = units_[i];
     bounds_[i] = piece_bounds_[static_cast<std::size_t>(u.moving_shape)] +
-                 piece_bounds_[static_cast<std::size_t>(u.env_shape)];  // 0 for a static piece
+                                           piece_bounds_[static_cast<std::size_t>(u.env_shape)];  // 0 if static
   }
   // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
   // whose certified lower bound no longer rules out contact within this step's motion.
@@ -378,7 +443,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     evaluate_units(X0_, state_now_, true);
   } else {
     bool missing = false;
-    for (std::size_t i = 0; i < units_.size(); ++i) {
+    for (const std::size_t i : active_) {
       UnitState& st = state_now_[i];
       const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
       near_[i] = !st.exact && st.lb <= eps + bounds_[i] + margin;
@@ -398,16 +463,14 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     }
     if (missing) evaluate_units(X0_, state_now_, false);
   }
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  bool penetration_at_start = false;
+  for (const std::size_t i : active_) {
     const UnitState& st = state_now_[i];
     const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
     near_[i] = st.exact && !st.overlapping && st.d <= eps + bounds_[i] + margin;
     thresholds_[i] = st.exact ? std::min(eps, st.d) : eps;
     s_lo_[i] = st;
-  }
-  bool penetration_at_start = false;
-  for (std::size_t i = 0; i < units_.size(); ++i) {
-    if (state_now_[i].exact && state_now_[i].overlapping) penetration_at_start = true;
+    if (st.exact && st.overlapping) penetration_at_start = true;
   }
 
   auto configure = [&](double s) {
@@ -416,7 +479,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   auto feasible = [&](const std::vector<UnitState>& st, int* worst) {
     bool ok = true;
     double worst_gap = kInf;
-    for (std::size_t i = 0; i < units_.size(); ++i) {
+    for (const std::size_t i : active_) {
       if (!near_[i]) continue;
       const double gap = st[i].overlapping ? -kInf : st[i].d - thresholds_[i];
       if (gap < -tol_pen) {
@@ -524,7 +587,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     const double s_end = hi_known ? s_hi : 1.0;
     double prop = s_end;
     int lim = -1;
-    for (std::size_t i = 0; i < units_.size(); ++i) {
+    for (const std::size_t i : active_) {
       if (!near_[i]) continue;
       bool ok = false;
       const double r = root(static_cast<int>(i), s_lo_[i], s_lo, s_lo, s_end, &ok);
@@ -550,7 +613,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     int worst = -1;
     if (feasible(s_try_, &worst)) {
       s_lo = prop;
-      for (std::size_t i = 0; i < units_.size(); ++i) {
+      for (const std::size_t i : active_) {
         if (near_[i]) s_lo_[i] = s_try_[i];
       }
       if (s_lo >= 1.0) {
@@ -564,7 +627,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     } else {
       s_hi = prop;
       hi_known = true;
-      for (std::size_t i = 0; i < units_.size(); ++i) {
+      for (const std::size_t i : active_) {
         if (near_[i]) s_hi_[i] = s_try_[i];
       }
       if (blocking < 0 || s_hi - s_lo <= 1e-13) blocking = worst;
@@ -574,7 +637,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   if (s_lo < 1.0 && blocking < 0) {
     // Ran out of iterations: the last infeasible unit, else the closest near unit.
     double best = kInf;
-    for (std::size_t i = 0; i < units_.size(); ++i) {
+    for (const std::size_t i : active_) {
       if (near_[i] && s_lo_[i].exact && s_lo_[i].d - thresholds_[i] < best) {
         best = s_lo_[i].d - thresholds_[i];
         blocking = static_cast<int>(i);
@@ -593,16 +656,29 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     frames_[k].X_WF = s_lo >= 1.0 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_lo));
   }
   configure(s_lo);
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) piece_travel_[static_cast<std::size_t>(h)] += piece_bounds_[static_cast<std::size_t>(h)] * s_lo;
+  }
+  std::size_t kept = 0;
+  for (const std::size_t i : active_) {
     if (near_[i]) {
       state_now_[i] = s_lo_[i];
+      active_[kept++] = i;
+      continue;
+    }
+    // Far pairs were not evaluated: keep a certified lower bound for the next step, parked
+    // unless both bodies move (those few stay active).
+    UnitState& st = state_now_[i];
+    st.lb = (st.exact ? st.d : st.lb) - bounds_[i] * s_lo;
+    st.exact = false;
+    if (bodies_[units_[i].env_body].frame < 0) {
+      park(static_cast<int>(i));
     } else {
-      // Far pairs were not evaluated: keep a certified lower bound for the next step.
-      UnitState& st = state_now_[i];
-      st.lb = (st.exact ? st.d : st.lb) - bounds_[i] * s_lo;
-      st.exact = false;
+      active_[kept++] = i;
     }
   }
+  active_.resize(kept);
   state_now_valid_ = true;
   if (s_lo < 1.0) {
     result_.status = StepStatus::stopped_at_contact;
@@ -637,7 +713,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       int worst = -1;
       if (feasible(s_try_, &worst)) {
         frames_[mb.frame].X_WF = X_WE_new;
-        for (std::size_t i = 0; i < units_.size(); ++i) {
+        for (const std::size_t i : active_) {
           if (near_[i]) state_now_[i] = s_try_[i];
         }
         collect_contacts(Xs_, state_now_);
@@ -653,7 +729,8 @@ void World::collect_contacts(const std::vector<Pose>& X_WF, const std::vector<Un
   result_.contacts.clear();
   const double limit = params_.epsilon_m + params_.contact_tolerance_m;
   std::size_t begin = 0;
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  for (std::size_t k = 0; k < active_.size(); ++k) {
+    const std::size_t i = active_[k];
     const Unit& u = units_[i];
     const UnitState& st = state[i];
     if (u.wanted && st.exact && !st.overlapping && st.d <= limit && st.d > 0) {
@@ -674,8 +751,8 @@ void World::collect_contacts(const std::vector<Pose>& X_WF, const std::vector<Un
       result_.contacts.push_back(make_contact(M.shape, X_WM, f1, O.shape, X_WO, f2, toward_M,
                                               st.d, st.pA, params_.contact));
     }
-    const bool last_of_pair = i + 1 == units_.size() || units_[i + 1].moving_body != u.moving_body ||
-                              units_[i + 1].env_body != u.env_body;
+    const bool last_of_pair = k + 1 == active_.size() || units_[active_[k + 1]].moving_body != u.moving_body ||
+                              units_[active_[k + 1]].env_body != u.env_body;
     if (last_of_pair) {
       if (result_.contacts.size() - begin > 1) {
         scratch_contacts_.assign(result_.contacts.begin() + static_cast<long>(begin), result_.contacts.end());
@@ -699,7 +776,7 @@ const StepResult& World::finish(double fraction) {
   }
   result_.min_distance_m = kInf;
   bool penetration = result_.penetration;
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  for (const std::size_t i : active_) {  // parked units are not exact
     const UnitState& st = state_now_[i];
     if (!st.exact) continue;
     result_.min_distance_m = std::min(result_.min_distance_m, st.overlapping ? 0.0 : st.d);

@@ -168,6 +168,14 @@ class World {
   };
 
   void rebuild_units();
+  // Broad phase: a unit is either active (processed every step) or parked: far from contact,
+  // with a certified lower bound that only this step's motion bounds can shrink. A parked pair
+  // of a moving piece and the environment waits in that piece's heap, keyed by the accumulated
+  // motion bound at which its bound would reach the envelope, so steps touch only the pairs
+  // that can matter (the far ones cost nothing until their piece has moved far enough).
+  void activate_all();
+  void park(int unit);
+  void wake_parked();
   Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;
   void evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all);
   void collect_contacts(const std::vector<Pose>& X_WF, const std::vector<UnitState>& state);
@@ -194,6 +202,16 @@ class World {
   std::vector<UnitState> s_lo_, s_try_, s_hi_;
   std::vector<double> thresholds_, bounds_;
   std::vector<double> piece_bounds_;  // per engine shape handle: this step's motion bound
+  std::vector<double> piece_travel_;  // per handle: motion bounds summed over applied steps
+  struct Parked {
+    double key;  // piece_travel_ of the moving piece at which the unit must be active again
+    int unit;
+    bool operator>(const Parked& o) const { return key > o.key; }
+  };
+  std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
+  std::vector<std::size_t> active_;   // sorted unit indices
+  std::vector<char> parked_;          // per unit
+  std::vector<double> park_lb_, park_travel_, park_key_;  // per unit, at parking
   std::vector<char> near_;
   std::vector<Contact> scratch_contacts_;
   StepResult result_;

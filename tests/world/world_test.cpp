@@ -252,6 +252,35 @@ TEST(WorldSeparate, NoTranslationWithinTheLimitLeavesTheBlockWhereItWasAndSaysSo
   EXPECT_TRUE(w.evaluate().penetration);
 }
 
+TEST(WorldStep, AFarPairIsNotQueriedUntilTheMotionCanReachItAndThenStopsExactlyAtEpsilon) {
+  // The block 0.3 m from the wall, moved 1 mm per step: far steps need no narrow-phase query
+  // (the pair waits with its certified lower bound), the step that reaches the wall stops at
+  // epsilon with the Eq. 9 fraction of that step.
+  const Pose X0 = make({0.45 - 0.05 - 0.3, 0, 0.3});  // right face 0.3 m from the wall face
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  w.set_monitoring({{"block", "wall"}}, {});
+  const double eps = w.params().epsilon_m;
+  int far_queries = 0, steps = 0;
+  const StepResult* r = nullptr;
+  for (; steps < 400; ++steps) {
+    r = &w.step(geometry::Displacement{{1e-3, 0, 0}, {0, 0, 0}});
+    if (r->status != StepStatus::ok) break;
+    // After the first step (the initial evaluation of every pair), while more than 50 mm away.
+    if (steps > 0 && w.X_WE().translation().x() < X0.translation().x() + 0.25) far_queries += r->distance_queries;
+  }
+  ASSERT_EQ(r->status, StepStatus::stopped_at_contact);
+  EXPECT_EQ(far_queries, 0);
+  EXPECT_EQ(steps, 299);  // 299 full steps leave 1 mm, the 300th stops eps short of it
+  EXPECT_NEAR(r->fraction, (1e-3 - eps) / 1e-3, 1e-6);
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+  // Backing away and coming back (the pair parked again, then woken) stops at the same place.
+  for (int k = 0; k < 50; ++k) w.step(geometry::Displacement{{-2e-3, 0, 0}, {0, 0, 0}});
+  for (int k = 0; k < 150 && w.step(geometry::Displacement{{1e-3, 0, 0}, {0, 0, 0}}).status == StepStatus::ok; ++k) {
+  }
+  EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
+}
+
 // Two moving bodies (a held block on E, a stand-in arm link on its own frame): an unwanted pair
 // checked with both moving, so that approaching each other counts both motions.
 struct TwoMovers {
