@@ -186,6 +186,10 @@ void VirtualSlave::place(const Joints& q) {
 
 // ---- results ----------------------------------------------------------------------------------
 
+bool VirtualSlave::is_robot_body(const std::string& name) const {
+  return std::any_of(bodies_.begin(), bodies_.end(), [&](const RobotBody& b) { return b.name == name; });
+}
+
 std::string VirtualSlave::link_label(const std::string& body_name, int* link) const {
   *link = -1;
   for (const auto& b : bodies_) {
@@ -218,15 +222,12 @@ const SlaveResult& VirtualSlave::from_world(const world::StepResult& r, SlaveSta
     CollisionAlert a;
     a.object_1 = r.blocking_1;
     a.object_2 = r.blocking_2;
-    auto is_robot = [&](const std::string& n) {
-      return std::any_of(bodies_.begin(), bodies_.end(), [&](const RobotBody& b) { return b.name == n; });
-    };
-    if (!is_robot(a.object_1) && is_robot(a.object_2)) {
+    if (!is_robot_body(a.object_1) && is_robot_body(a.object_2)) {
       std::swap(a.object_1, a.object_2);  // a held object against the arm: name the arm first
     }
     int link_2 = -1;
     a.message = "unwanted collision: " + link_label(a.object_1, &a.link) + " would hit " +
-                (is_robot(a.object_2) ? link_label(a.object_2, &link_2) : "'" + a.object_2 + "'");
+                (is_robot_body(a.object_2) ? link_label(a.object_2, &link_2) : "'" + a.object_2 + "'");
     result_.status = SlaveStatus::refused_unwanted_collision;
     result_.message = a.message;
     result_.fraction = 0.0;
@@ -435,12 +436,7 @@ const SlaveResult& VirtualSlave::release() {
 void VirtualSlave::use_default_monitoring() {
   std::vector<world::NamePair> wanted, unwanted;
   const auto& objects = world_.scene().objects;
-  auto is_robot = [&](const std::string& n) {
-    for (const auto& b : bodies_) {
-      if (b.name == n) return true;
-    }
-    return false;
-  };
+
   for (const auto& b : bodies_) {
     for (const auto& o : objects) {
       const bool gripper_may_touch = b.link < 0 && !o.fixed;
@@ -460,7 +456,7 @@ void VirtualSlave::use_default_monitoring() {
   }
   auto merge = [&](const std::vector<world::NamePair>& from, std::vector<world::NamePair>& into) {
     for (const auto& p : from) {
-      if (is_robot(p.first) || is_robot(p.second)) {
+      if (is_robot_body(p.first) || is_robot_body(p.second)) {
         auto drop = [&](std::vector<world::NamePair>& l) {
           l.erase(std::remove_if(l.begin(), l.end(), [&](const world::NamePair& q) { return same_pair(p, q); }),
                   l.end());

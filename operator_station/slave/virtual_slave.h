@@ -215,6 +215,7 @@ class VirtualSlave {
   const SlaveResult& consistent_after_world(const world::StepResult& r, const Joints& q_cmd,
                                             const Joints& q_before, const Pose& X_WE_before);
   std::string link_label(const std::string& body_name, int* link) const;
+  bool is_robot_body(const std::string& name) const;
   /// The first self-collision pair closer than the unwanted envelope at the current frames.
   std::optional<world::NamePair> self_collision() const;
   std::string describe_self_collision(const world::NamePair& p) const;
