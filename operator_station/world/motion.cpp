@@ -11,13 +11,27 @@ using geometry::Pose;
 using geometry::Vector3;
 
 namespace {
-// V(theta) = I + (1-cos)/th^2 W + (th - sin)/th^3 W^2 and its inverse.
-Matrix3 left_jacobian(const Vector3& w) {
-  const double th = w.norm();
-  const Matrix3 W = geometry::skew(w);
-  if (th < 1e-6) return Matrix3::Identity() + 0.5 * W + W * W / 6.0;
-  return Matrix3::Identity() + (1 - std::cos(th)) / (th * th) * W +
-         (th - std::sin(th)) / (th * th * th) * W * W;
+// The coefficients of V(theta) = I + A W + B W^2 (A = (1 - cos)/th^2, B = (th - sin)/th^3) and of
+// V^-1 = I - W/2 + C W^2 (C = (1 - th sin / (2 (1 - cos)))/th^2). Their closed forms cancel
+// badly for small angles (1 - cos(1e-5) keeps 6 digits), and per-step rotations of the haptic
+// loop are that small: Taylor series below 0.1 rad (error < 1e-15 relative there).
+constexpr double kSeriesAngle = 0.1;
+
+void v_coefficients(double th, double* A, double* B) {
+  const double t2 = th * th;
+  if (th < kSeriesAngle) {
+    *A = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0)));
+    *B = 1.0 / 6.0 - t2 / 120.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0)));
+    return;
+  }
+  *A = (1.0 - std::cos(th)) / t2;
+  *B = (th - std::sin(th)) / (t2 * th);
+}
+
+double v_inverse_coefficient(double th) {
+  const double t2 = th * th;
+  if (th < kSeriesAngle) return 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0;
+  return (1.0 - th * std::sin(th) / (2.0 * (1.0 - std::cos(th)))) / t2;
 }
 }  // namespace
 
@@ -26,7 +40,10 @@ Twist log_se3(const Pose& X) {
   const Eigen::AngleAxisd aa(X.linear());
   xi.omega = aa.axis() * aa.angle();
   if (aa.angle() == 0.0) xi.omega.setZero();
-  xi.v = left_jacobian(xi.omega).inverse() * X.translation();
+  // v = V^-1 t, applied directly (this runs for every frame every world step).
+  const Vector3& t = X.translation();
+  const Vector3 wt = xi.omega.cross(t);
+  xi.v = t - 0.5 * wt + v_inverse_coefficient(xi.omega.norm()) * xi.omega.cross(wt);
   return xi;
 }
 
@@ -35,7 +52,11 @@ Pose exp_se3(const Twist& xi, double s) {
   const double th = w.norm();
   Pose X = Pose::Identity();
   if (th > 0) X.linear() = Eigen::AngleAxisd(th, w / th).toRotationMatrix();
-  X.translation() = left_jacobian(w) * (xi.v * s);
+  double A = 0, B = 0;
+  v_coefficients(th, &A, &B);
+  const Vector3 u = xi.v * s;
+  const Vector3 wu = w.cross(u);
+  X.translation() = u + A * wu + B * w.cross(wu);
   return X;
 }
 

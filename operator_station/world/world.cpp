@@ -473,8 +473,20 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     if (st.exact && st.overlapping) penetration_at_start = true;
   }
 
+  // Only the frames that near pairs ride on are placed at intermediate s (evaluate_units looks
+  // at near pairs only).
+  frame_needed_.assign(nf, 0);
+  for (const std::size_t i : active_) {
+    if (!near_[i]) continue;
+    for (const int body : {units_[i].moving_body, units_[i].env_body}) {
+      const int f = bodies_[static_cast<std::size_t>(body)].frame;
+      if (f >= 0) frame_needed_[static_cast<std::size_t>(f)] = 1;
+    }
+  }
   auto configure = [&](double s) {
-    for (std::size_t k = 0; k < nf; ++k) Xs_[k] = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
+    for (std::size_t k = 0; k < nf; ++k) {
+      if (frame_needed_[k]) Xs_[k] = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
+    }
   };
   auto feasible = [&](const std::vector<UnitState>& st, int* worst) {
     bool ok = true;
@@ -655,7 +667,6 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   for (std::size_t k = 0; k < nf; ++k) {
     frames_[k].X_WF = s_lo >= 1.0 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_lo));
   }
-  configure(s_lo);
   for (const Body& b : bodies_) {
     if (b.frame < 0) continue;
     for (int h : b.pieces) piece_travel_[static_cast<std::size_t>(h)] += piece_bounds_[static_cast<std::size_t>(h)] * s_lo;

@@ -213,6 +213,7 @@ class World {
   std::vector<char> parked_;          // per unit
   std::vector<double> park_lb_, park_travel_, park_key_;  // per unit, at parking
   std::vector<char> near_;
+  std::vector<char> frame_needed_;  // per frame: a near pair rides on it (this step)
   std::vector<Contact> scratch_contacts_;
   StepResult result_;
   std::vector<PairPose> last_queries_;

@@ -1,0 +1,58 @@
+// Screw interpolation of a world step (operator_station/world/motion.h): log and exp invert each
+// other, and motion_bound bounds how far points of a piece travel along the screw.
+#include "operator_station/world/motion.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace teleprog::world {
+namespace {
+
+using geometry::Pose;
+using geometry::Vector3;
+
+Vector3 random_vector(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return scale * Vector3(u(rng), u(rng), u(rng));
+}
+
+// Angles from 1e-9 rad (the series branch of V^-1) through 1e-3 (where it switches) to 3 rad.
+TEST(ScrewMotion, LogThenExpGivesBackThePoseAtEverySize) {
+  std::mt19937 rng(5);
+  for (const double angle : {0.0, 1e-9, 1e-6, 9.9e-4, 1.01e-3, 0.1, 1.0, 2.5, 3.1}) {
+    for (int k = 0; k < 50; ++k) {
+      Twist xi;
+      xi.omega = angle * random_vector(rng, 1.0).normalized();
+      xi.v = random_vector(rng, 0.5);
+      const Pose X = exp_se3(xi, 1.0);
+      const Twist back = log_se3(X);
+      // 1e-12: a few ulps of the 0.5 m translations and the rotation's round-off.
+      EXPECT_LT((back.omega - xi.omega).norm(), 1e-12) << angle;
+      EXPECT_LT((back.v - xi.v).norm(), 1e-12) << angle;
+      const Pose again = exp_se3(back, 1.0);
+      EXPECT_LT((again.matrix() - X.matrix()).lpNorm<Eigen::Infinity>(), 1e-12) << angle;
+    }
+  }
+}
+
+TEST(ScrewMotion, NoPointOfAPieceTravelsFartherThanTheMotionBound) {
+  std::mt19937 rng(9);
+  for (int k = 0; k < 200; ++k) {
+    Twist xi;
+    xi.omega = random_vector(rng, 0.5);
+    xi.v = random_vector(rng, 0.1);
+    const Vector3 c = random_vector(rng, 0.3);
+    const double r = 0.05;
+    const double bound = motion_bound(xi, c, r);
+    for (int j = 0; j < 20; ++j) {
+      const Vector3 p = c + r * random_vector(rng, 1.0).normalized() * std::uniform_real_distribution<double>(0, 1)(rng);
+      for (const double s : {0.25, 0.5, 1.0}) {
+        EXPECT_LE((exp_se3(xi, s) * p - p).norm(), s * bound + 1e-12);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace teleprog::world
