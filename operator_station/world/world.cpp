@@ -197,8 +197,9 @@ void World::rebuild_units() {
   near_.assign(n, 0);
   parked_.assign(n, 0);
   park_lb_.assign(n, 0);
-  park_travel_.assign(n, 0);
-  park_key_.assign(n, 0);
+  park_travel_a_.assign(n, 0);
+  park_travel_b_.assign(n, 0);
+  park_count_.assign(n, 0);
   piece_travel_.assign(engine_.shape_count(), 0.0);
   piece_bounds_.assign(engine_.shape_count(), 0.0);
   parked_heaps_.assign(engine_.shape_count(), {});
@@ -217,28 +218,36 @@ void World::activate_all() {
 // Precondition: the unit's state is not exact and st.lb is a certified lower bound at the
 // current configuration, whose piece travel is piece_travel_.
 void World::park(int i) {
-  const Unit& u = units_[static_cast<std::size_t>(i)];
   const auto k = static_cast<std::size_t>(i);
+  const Unit& u = units_[k];
   const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
-  const double travel = piece_travel_[static_cast<std::size_t>(u.moving_shape)];
+  const auto a = static_cast<std::size_t>(u.moving_shape), b = static_cast<std::size_t>(u.env_shape);
+  const bool both_move = bodies_[static_cast<std::size_t>(u.env_body)].frame >= 0;
   parked_[k] = 1;
+  ++park_count_[k];
   park_lb_[k] = state_now_[k].lb;
-  park_travel_[k] = travel;
-  // Active again once lb - (travel since parking) <= eps + this step's bound + margin, i.e.
-  // when travel + this step's bound reaches the key.
-  park_key_[k] = park_lb_[k] + travel - eps - (params_.contact_tolerance_m + 1e-9);
-  auto& heap = parked_heaps_[static_cast<std::size_t>(u.moving_shape)];
-  heap.push_back({park_key_[k], i});
-  std::push_heap(heap.begin(), heap.end(), std::greater<Parked>());
+  park_travel_a_[k] = piece_travel_[a];
+  park_travel_b_[k] = piece_travel_[b];
+  // Active again once lb - (travel since parking) <= eps + this step's bounds + margin: before
+  // that, the travel plus this step's bound of one piece reaches its share of the slack.
+  const double slack = park_lb_[k] - eps - (params_.contact_tolerance_m + 1e-9);
+  const double share = both_move ? 0.5 * slack : slack;
+  auto push = [&](std::size_t piece) {
+    auto& heap = parked_heaps_[piece];
+    heap.push_back({piece_travel_[piece] + share, i, park_count_[k]});
+    std::push_heap(heap.begin(), heap.end(), std::greater<Parked>());
+  };
+  push(a);
+  if (both_move) push(b);
 }
 
 // Moves the parked units that this step's motion could bring within reach back to active_, with
 // their lower bound decayed by the travel since parking. Needs piece_bounds_ of this step.
 void World::wake_parked() {
   bool woke = false;
-  for (const Body& b : bodies_) {
-    if (b.frame < 0) continue;
-    for (int h : b.pieces) {
+  for (const Body& body : bodies_) {
+    if (body.frame < 0) continue;
+    for (int h : body.pieces) {
       auto& heap = parked_heaps_[static_cast<std::size_t>(h)];
       const double reach = piece_travel_[static_cast<std::size_t>(h)] + piece_bounds_[static_cast<std::size_t>(h)];
       while (!heap.empty() && heap.front().key <= reach) {
@@ -246,10 +255,13 @@ void World::wake_parked() {
         std::pop_heap(heap.begin(), heap.end(), std::greater<Parked>());
         heap.pop_back();
         const auto k = static_cast<std::size_t>(top.unit);
-        if (!parked_[k] || park_key_[k] != top.key) continue;  // stale entry
+        if (!parked_[k] || park_count_[k] != top.parking) continue;  // stale entry
+        const Unit& u = units_[k];
         parked_[k] = 0;
         state_now_[k].exact = false;
-        state_now_[k].lb = park_lb_[k] - (piece_travel_[static_cast<std::size_t>(h)] - park_travel_[k]);
+        state_now_[k].lb = park_lb_[k] -
+                           (piece_travel_[static_cast<std::size_t>(u.moving_shape)] - park_travel_a_[k]) -
+                           (piece_travel_[static_cast<std::size_t>(u.env_shape)] - park_travel_b_[k]);
         active_.push_back(k);
         woke = true;
       }
@@ -678,16 +690,11 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       active_[kept++] = i;
       continue;
     }
-    // Far pairs were not evaluated: keep a certified lower bound for the next step, parked
-    // unless both bodies move (those few stay active).
+    // Far pairs were not evaluated: park them with a certified lower bound.
     UnitState& st = state_now_[i];
     st.lb = (st.exact ? st.d : st.lb) - bounds_[i] * s_lo;
     st.exact = false;
-    if (bodies_[units_[i].env_body].frame < 0) {
-      park(static_cast<int>(i));
-    } else {
-      active_[kept++] = i;
-    }
+    park(static_cast<int>(i));
   }
   active_.resize(kept);
   state_now_valid_ = true;

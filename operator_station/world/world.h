@@ -169,10 +169,11 @@ class World {
 
   void rebuild_units();
   // Broad phase: a unit is either active (processed every step) or parked: far from contact,
-  // with a certified lower bound that only this step's motion bounds can shrink. A parked pair
-  // of a moving piece and the environment waits in that piece's heap, keyed by the accumulated
-  // motion bound at which its bound would reach the envelope, so steps touch only the pairs
-  // that can matter (the far ones cost nothing until their piece has moved far enough).
+  // with a certified lower bound that only the steps' motion bounds can shrink. A parked pair
+  // waits in its moving piece's heap, keyed by the accumulated motion bound of that piece at
+  // which its bound could reach the envelope, so steps touch only the pairs that can matter.
+  // A pair of two moving pieces waits in both pieces' heaps with half its slack each (it cannot
+  // reach the envelope before one of them has used up its half).
   void activate_all();
   void park(int unit);
   void wake_parked();
@@ -204,14 +205,16 @@ class World {
   std::vector<double> piece_bounds_;  // per engine shape handle: this step's motion bound
   std::vector<double> piece_travel_;  // per handle: motion bounds summed over applied steps
   struct Parked {
-    double key;  // piece_travel_ of the moving piece at which the unit must be active again
+    double key;  // piece_travel_ of the heap's piece at which the unit must be active again
     int unit;
+    unsigned parking;  // the unit's park_count_ when pushed (older entries are stale)
     bool operator>(const Parked& o) const { return key > o.key; }
   };
   std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
   std::vector<std::size_t> active_;   // sorted unit indices
   std::vector<char> parked_;          // per unit
-  std::vector<double> park_lb_, park_travel_, park_key_;  // per unit, at parking
+  std::vector<unsigned> park_count_;  // per unit
+  std::vector<double> park_lb_, park_travel_a_, park_travel_b_;  // per unit, at parking
   std::vector<char> near_;
   std::vector<char> frame_needed_;  // per frame: a near pair rides on it (this step)
   std::vector<Contact> scratch_contacts_;

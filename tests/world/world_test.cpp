@@ -340,6 +340,26 @@ TEST(WorldMovingPairs, ALinkTurningIntoTheHeldBlockIsRefusedBeforeItsCornerReach
   EXPECT_GT(m.gap(), m.w.params().unwanted_epsilon_m);
 }
 
+TEST(WorldMovingPairs, FarApartMovingBodiesAreNotQueriedUntilTheyCanMeetAndAreThenRefusedBeforeTouching) {
+  // The link 0.3 m from the block; both close in by 1 mm per step (2 mm together).
+  TwoMovers m(false);
+  m.w.step(make({0, 0, 0.3}), {make({0.5, 0, 0.3})});  // link faces at x = 0.45, 0.55
+  int far_queries = 0;
+  double x_E = 0, x_L = 0.5;
+  const StepResult* r = nullptr;
+  for (int k = 0; k < 400; ++k) {
+    x_E += 1e-3, x_L -= 1e-3;
+    r = &m.w.step(make({x_E, 0, 0.3}), {make({x_L, 0, 0.3})});
+    if (r->status != StepStatus::ok) break;
+    if (m.gap() > 0.05) far_queries += r->distance_queries;
+    ASSERT_GT(m.gap(), m.w.params().unwanted_epsilon_m);
+  }
+  EXPECT_EQ(far_queries, 0);
+  ASSERT_EQ(r->status, StepStatus::refused_unwanted_collision);
+  // Refused on the step that would have closed the last 2 mm past the envelope.
+  EXPECT_LE(m.gap(), 2e-3 + m.w.params().unwanted_epsilon_m + 1e-12);
+}
+
 TEST(WorldMovingPairs, AWantedPairOfTwoMovingBodiesAndBodiesOnOneFrameAreNotChecked) {
   // Wanted: e.g. the fingers and the object they hold; contacts are against the environment.
   TwoMovers m(true);
