@@ -158,9 +158,12 @@ Constraint make_constraint(const Contact& c, const Vector3& p_WoEo_W) {
 }
 
 Feature support_feature(const Polyhedron& P, const Pose& X_WP, const Vector3& u_W,
-                        const ContactTolerances& tol, double* misalignment) {
+                        const ContactTolerances& tol, double* misalignment, int* start_vertex) {
   const Vector3 u = X_WP.linear().transpose() * u_W;
-  const int v = P.support(u);
+  const int n = static_cast<int>(P.vertices().size());
+  const int v = start_vertex ? P.support_climb(u, *start_vertex >= 0 && *start_vertex < n ? *start_vertex : 0)
+                             : P.support(u);
+  if (start_vertex) *start_vertex = v;
   double best_cos = -2;
   int best_face = -1;
   for (int f : P.vertex_faces(v)) {

@@ -107,9 +107,13 @@ struct ContactTolerances {
 /// The contact feature of a convex polyhedron P (pose X_WP) whose other object lies in direction
 /// u_W (unit, from P towards the other object): the face, edge or vertex supporting u_W, upgraded
 /// within the angle tolerance. `misalignment_rad` receives the angle by which the chosen feature
-/// misses exact alignment with u_W (0 for vertices).
+/// misses exact alignment with u_W (0 for vertices). `start_vertex` (may be null): the vertex the
+/// support search climbs from (the last answer for the same pair, updated), instead of scanning
+/// every vertex; the supporting vertex is the same either way but for exact ties, which all lie
+/// on the feature chosen.
 Feature support_feature(const Polyhedron& P, const Pose& X_WP, const Vector3& u_W,
-                        const ContactTolerances& tol, double* misalignment_rad);
+                        const ContactTolerances& tol, double* misalignment_rad,
+                        int* start_vertex = nullptr);
 
 /// The contact feature of any (also non-convex) B-rep at surface point p_W: the vertex, edge or
 /// face containing it (within tol.locate_m), upgraded to an incident higher-order feature aligned

@@ -200,6 +200,7 @@ void World::rebuild_units() {
   park_travel_a_.assign(n, 0);
   park_travel_b_.assign(n, 0);
   park_count_.assign(n, 0);
+  feature_start_.assign(2 * n, 0);
   piece_travel_.assign(engine_.shape_count(), 0.0);
   piece_bounds_.assign(engine_.shape_count(), 0.0);
   parked_heaps_.assign(engine_.shape_count(), {});
@@ -759,10 +760,10 @@ void World::collect_contacts(const std::vector<Pose>& X_WF, const std::vector<Un
       const Vector3 toward_M = (st.pA - st.pB) / st.d;
       double mis = 0;
       Feature f1 = M.shape.is_convex()
-                       ? support_feature(M.shape, X_WM, -toward_M, params_.contact, &mis)
+                       ? support_feature(M.shape, X_WM, -toward_M, params_.contact, &mis, &feature_start_[2 * i])
                        : located_feature(M.shape, X_WM, st.pA, -toward_M, params_.contact, &mis);
       Feature f2 = O.shape.is_convex()
-                       ? support_feature(O.shape, X_WO, toward_M, params_.contact, &mis)
+                       ? support_feature(O.shape, X_WO, toward_M, params_.contact, &mis, &feature_start_[2 * i + 1])
                        : located_feature(O.shape, X_WO, st.pB, toward_M, params_.contact, &mis);
       f1.object = u.moving_body;
       f2.object = u.env_body;
