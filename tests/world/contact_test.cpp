@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace teleprog::world {
 namespace {
@@ -259,6 +260,32 @@ TEST(ContactUpgrade, ASlightlySkewEdgeIsUpgradedFromVertexToEdgeFace) {
   EXPECT_EQ(r.contacts[0].type, ContactType::edge_face);
   EXPECT_TRUE(r.realigned);
   EXPECT_NEAR(r.contacts[0].e_W.z(), 0.0, 1e-12);
+}
+
+TEST(SupportFeature, ClimbingFromAStartVertexFindsTheSameFeatureAsScanningEveryVertex) {
+  // A 300-point hull (seeded) and a box (exact ties on its faces and edges), seeded directions
+  // plus the box's face and edge directions; the climb starts from the previous answer.
+  std::mt19937 rng(21);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vector3> points;
+  for (int k = 0; k < 300; ++k) points.push_back(0.04 * Vector3(g(rng), g(rng), g(rng)).normalized());
+  const Polyhedron round = Polyhedron::convex_hull(points, false);
+  const Polyhedron box = Polyhedron::box({0.1, 0.06, 0.04});
+  std::vector<Vector3> dirs = {Vector3::UnitX(), -Vector3::UnitZ(), Vector3(1, 1, 0).normalized(),
+                               Vector3(0, -1, 1).normalized()};
+  for (int k = 0; k < 200; ++k) dirs.push_back(Vector3(g(rng), g(rng), g(rng)).normalized());
+  const Pose X = make({0.1, -0.2, 0.3}, {0.3, -0.2, 0.5});
+  for (const Polyhedron* P : {&round, &box}) {
+    int start = 0;
+    for (const Vector3& u : dirs) {
+      double mis_scan = 0, mis_climb = 0;
+      const Feature scan = support_feature(*P, X, u, ContactTolerances{}, &mis_scan);
+      const Feature climb = support_feature(*P, X, u, ContactTolerances{}, &mis_climb, &start);
+      EXPECT_EQ(scan.type, climb.type);
+      EXPECT_EQ(scan.index, climb.index);
+      EXPECT_EQ(mis_scan, mis_climb);
+    }
+  }
 }
 
 }  // namespace
