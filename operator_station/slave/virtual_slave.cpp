@@ -337,8 +337,9 @@ const SlaveResult& VirtualSlave::consistent_after_world(const world::StepResult&
       return refuse(SlaveStatus::refused_invalid,
                     "no consistent arm configuration for the achieved pose: " + ik.message);
     }
-    place(ik.q);
-    const world::StepResult& ev = world_.evaluate();
+    frame_targets(ik.q, opening_m_, frame_cmd_);
+    const world::StepResult& ev = world_.relocate(frame_cmd_[6] * X_6E_, frame_cmd_);
+    q_ = ik.q;
     log_queries(false);
     if (!ev.penetration) {
       from_world(ev, SlaveStatus::ok);

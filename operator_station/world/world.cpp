@@ -209,6 +209,17 @@ void World::rebuild_units() {
   units_dirty_ = false;
 }
 
+void World::compute_piece_bounds() {
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) {
+      const Polyhedron& P = engine_.shape(h);
+      piece_bounds_[static_cast<std::size_t>(h)] =
+          motion_bound(twists_[static_cast<std::size_t>(b.frame)], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
+    }
+  }
+}
+
 void World::activate_all() {
   active_.resize(units_.size());
   for (std::size_t i = 0; i < units_.size(); ++i) active_[i] = i;
@@ -329,9 +340,13 @@ const StepResult& World::evaluate() {
   for (std::size_t k = 0; k < nf; ++k) X0_[k] = frames_[k].X_WF;
   std::fill(bounds_.begin(), bounds_.end(), 0.0);
   activate_all();
+  return finish_evaluation();
+}
+
+const StepResult& World::finish_evaluation() {
   evaluate_units(X0_, state_now_, true);
   state_now_valid_ = true;
-  for (std::size_t i = 0; i < units_.size(); ++i) {
+  for (const std::size_t i : active_) {
     thresholds_[i] = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
     near_[i] = state_now_[i].exact;
   }
@@ -342,6 +357,41 @@ const StepResult& World::evaluate() {
   result_.penetration = false;
   collect_contacts(X0_, state_now_);
   return finish(0.0);
+}
+
+const StepResult& World::relocate(const Pose& X_WE, const std::vector<Pose>& X_WF) {
+  const std::size_t nf = frames_.size();
+  if (X_WF.size() + 1 != nf) {
+    throw std::invalid_argument("relocate: expected " + std::to_string(nf - 1) + " frame poses, got " +
+                                std::to_string(X_WF.size()));
+  }
+  bool finite = geometry::is_finite(X_WE);
+  for (const auto& X : X_WF) finite = finite && geometry::is_finite(X);
+  if (!finite) throw std::invalid_argument("relocate: pose not finite");
+  if (units_dirty_ || !state_now_valid_) {
+    frames_[0].X_WF = X_WE;
+    for (std::size_t k = 1; k < nf; ++k) frames_[k].X_WF = X_WF[k - 1];
+    return evaluate();
+  }
+  queries_ = 0;
+  last_queries_.clear();
+  twists_.resize(nf);
+  X0_.resize(nf);
+  for (std::size_t k = 0; k < nf; ++k) {
+    X0_[k] = k == 0 ? X_WE : X_WF[k - 1];
+    twists_[k] = log_se3(frames_[k].X_WF.inverse() * X0_[k]);
+  }
+  // The displacement counts as travel: parked pairs it could bring within reach become active
+  // (evaluated below at the new poses), the others keep bounds that stay certified.
+  compute_piece_bounds();
+  wake_parked();
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) piece_travel_[static_cast<std::size_t>(h)] += piece_bounds_[static_cast<std::size_t>(h)];
+  }
+  for (std::size_t k = 0; k < nf; ++k) frames_[k].X_WF = X0_[k];
+  for (const std::size_t i : active_) bounds_[i] = 0.0;
+  return finish_evaluation();
 }
 
 double World::separate(double max_m) {
@@ -432,14 +482,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   // Bound on how far each pair's distance can shrink over the step: the moving piece's motion
   // bound, plus the other piece's when it moves too. Once per moving piece (a piece's engine
   // handle belongs to one body), not once per pair.
-  for (const Body& b : bodies_) {
-    if (b.frame < 0) continue;
-    for (int h : b.pieces) {
-      const Polyhedron& P = engine_.shape(h);
-      piece_bounds_[static_cast<std::size_t>(h)] =
-          motion_bound(twists_[b.frame], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
-    }
-  }
+  compute_piece_bounds();
   if (!state_now_valid_) {
     activate_all();
   } else {
@@ -448,7 +491,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   for (const std::size_t i : active_) {
     const Unit& u = units_[i];
     bounds_[i] = piece_bounds_[static_cast<std::size_t>(u.moving_shape)] +
-                                           piece_bounds_[static_cast<std::size_t>(u.env_shape)];  // 0 if static
+                 piece_bounds_[static_cast<std::size_t>(u.env_shape)];  // 0 for a static piece
   }
   // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
   // whose certified lower bound no longer rules out contact within this step's motion.

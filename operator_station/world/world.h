@@ -111,6 +111,14 @@ class World {
   const StepResult& step(const geometry::Displacement& delta_E);
   /// Contacts at the current pose without moving (e.g. initial contacts).
   const StepResult& evaluate();
+  /// Moves E to X_WE and frames 1..n to X_WF[0..n-1] without a collision check (a teleport, as
+  /// set_frame_pose) and evaluates there as evaluate() does, except that pairs far from contact
+  /// keep their certified lower bounds, shrunk by the displacement's motion bound, instead of
+  /// being evaluated again: for the small corrections made every step (the virtual slave
+  /// placing its links at the kinematics of the achieved pose).
+  /// @throws std::invalid_argument on a non-finite pose or when X_WF does not hold one pose per
+  /// added frame.
+  const StepResult& relocate(const Pose& X_WE, const std::vector<Pose>& X_WF);
   /// When monitored pairs are in penetration at the current pose (closer than epsilon: a pose
   /// placed from sensed data, e.g. a rollback, or an object attached where it touches), moves E
   /// out pair by pair, each along the face normal (of either piece) needing the shortest
@@ -175,6 +183,8 @@ class World {
   // A pair of two moving pieces waits in both pieces' heaps with half its slack each (it cannot
   // reach the envelope before one of them has used up its half).
   void activate_all();
+  void compute_piece_bounds();  // from twists_
+  const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
   void park(int unit);
   void wake_parked();
   Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;

@@ -281,6 +281,27 @@ TEST(WorldStep, AFarPairIsNotQueriedUntilTheMotionCanReachItAndThenStopsExactlyA
   EXPECT_NEAR(min_exact_distance(w), eps, kStopTol);
 }
 
+TEST(WorldRelocate, ATeleportOfAParkedPairIntoContactFindsTheContactsEvaluateFinds) {
+  const Pose X0 = make({0, 0, 0.35});  // 0.3 m above the table
+  World w(table_wall_block(X0), WorldParams{}, X0);
+  w.grasp("block");
+  for (int k = 0; k < 5; ++k) w.step(geometry::Displacement{{1e-3, 0, 0}, {0, 0, 0}});  // pairs parked
+  // Straight down to rest at epsilon on the table (top face z = 0): 0.3 m in one teleport.
+  const double eps = w.params().epsilon_m;
+  const Pose X_rest = make({w.X_WE().translation().x(), 0, 0.05 + eps});
+  const StepResult relocated = w.relocate(X_rest, {});
+  ASSERT_EQ(relocated.contacts.size(), 1u);
+  EXPECT_EQ(relocated.contacts[0].type, ContactType::face_face);
+  EXPECT_EQ(w.body_name(relocated.contacts[0].f2.object), "table");
+  EXPECT_FALSE(relocated.penetration);
+  const StepResult& evaluated = w.evaluate();
+  ASSERT_EQ(evaluated.contacts.size(), 1u);
+  EXPECT_EQ(evaluated.contacts[0].type, relocated.contacts[0].type);
+  // Relocating into the table is reported as penetration, like evaluate() would.
+  EXPECT_TRUE(w.relocate(make({X_rest.translation().x(), 0, 0.04}), {}).penetration);  // 10 mm in
+  EXPECT_THROW(w.relocate(X_rest, {Pose::Identity()}), std::invalid_argument);
+}
+
 // Two moving bodies (a held block on E, a stand-in arm link on its own frame): an unwanted pair
 // checked with both moving, so that approaching each other counts both motions.
 struct TwoMovers {
