@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -74,63 +75,96 @@ Vector3 normal_O(const Polyhedron& P, const Feature& f) {
   return Vector3::UnitZ();
 }
 
-Vector3 toward(const Vector3& n, const Vector3& u) { return n.dot(u) < 0 ? Vector3(-n) : n; }
-
-// At most kMaxPatch corners of a convex polygon with normal n: all of them, or those that
-// support it in kMaxPatch evenly spread in-plane directions.
-ContactPatch patch_of(const std::vector<Vector3>& poly, const Vector3& n) {
-  ContactPatch patch;
-  if (poly.size() <= static_cast<std::size_t>(kMaxPatch)) {
-    for (const Vector3& p : poly) patch.corners[static_cast<std::size_t>(patch.size++)] = p;
-    return patch;
+// cos and sin of the angle tolerance, computed once per distinct value: every contact of every
+// world step asks for them.
+struct AngleBounds {
+  double cos = 1, sin = 0;
+};
+const AngleBounds& angle_bounds(double angle_rad) {
+  thread_local double angle = std::numeric_limits<double>::quiet_NaN();
+  thread_local AngleBounds bounds;
+  if (!(angle_rad == angle)) {
+    angle = angle_rad;
+    bounds.cos = std::cos(angle_rad);
+    bounds.sin = std::sin(angle_rad);
   }
-  const Vector3 u = n.unitOrthogonal();  // any in-plane basis (clipping may repeat corners)
-  const Vector3 v = n.cross(u).normalized();
-  int last = -1;
-  for (int k = 0; k < kMaxPatch; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / kMaxPatch;
-    const Vector3 d = std::cos(a) * u + std::sin(a) * v;
-    int best = 0;
-    for (std::size_t i = 1; i < poly.size(); ++i) {
-      if (poly[i].dot(d) > poly[static_cast<std::size_t>(best)].dot(d)) best = static_cast<int>(i);
-    }
-    if (best != last) patch.corners[static_cast<std::size_t>(patch.size++)] = poly[static_cast<std::size_t>(best)];
-    last = best;
-  }
-  return patch;
+  return bounds;
 }
 
-// Centroid and polygon of the overlap of two convex faces, in W, projected on the environment
-// face's plane.
-bool overlap_centroid(const std::vector<Vector3>& subject, const std::vector<Vector3>& clip,
-                      const Vector3& n, Vector3& centroid, ContactPatch* patch) {
-  thread_local std::vector<Vector3> poly, next;
-  poly.assign(subject.begin(), subject.end());
-  for (std::size_t i = 0; i < clip.size() && !poly.empty(); ++i) {
-    const Vector3& a = clip[i];
-    const Vector3& b = clip[(i + 1) % clip.size()];
-    auto side = [&](const Vector3& p) { return (b - a).cross(p - a).dot(n); };
-    next.clear();
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-      const Vector3& p = poly[k];
-      const Vector3& q = poly[(k + 1) % poly.size()];
-      const double sp = side(p), sq = side(q);
-      if (sp >= 0) next.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    poly.swap(next);
+Vector3 toward(const Vector3& n, const Vector3& u) { return n.dot(u) < 0 ? Vector3(-n) : n; }
+
+// The plane of the environment face a face/face overlap is computed in: origin o, unit normal n,
+// in-plane axes u, v with u x v = n, so 2D cross products carry the sign of 3D ones about n.
+struct FacePlane {
+  Vector3 o, n, u, v;
+  FacePlane(const Vector3& origin, const Vector3& normal)
+      : o(origin), n(normal), u(normal.unitOrthogonal()), v(normal.cross(u).normalized()) {}
+  Eigen::Vector2d to_2d(const Vector3& p) const { return {u.dot(p - o), v.dot(p - o)}; }
+  Vector3 to_3d(const Eigen::Vector2d& q) const { return o + q.x() * u + q.y() * v; }
+};
+
+using Vector2 = Eigen::Vector2d;
+
+double cross_2d(const Vector2& a, const Vector2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// At most kMaxPatch corners of a convex polygon (n points) in plane P: all of them, or those that
+// support it in kMaxPatch evenly spread in-plane directions.
+void patch_of(const Vector2* poly, int n, const FacePlane& P, ContactPatch* patch) {
+  patch->size = 0;
+  if (n <= kMaxPatch) {
+    for (int i = 0; i < n; ++i) patch->corners[static_cast<std::size_t>(patch->size++)] = P.to_3d(poly[i]);
+    return;
   }
-  if (poly.size() < 3) return false;
-  Vector3 c = Vector3::Zero();
+  int last = -1;  // clipping may repeat corners
+  for (int k = 0; k < kMaxPatch; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / kMaxPatch;
+    const Vector2 d(std::cos(a), std::sin(a));
+    int best = 0;
+    for (int i = 1; i < n; ++i) {
+      if (poly[i].dot(d) > poly[best].dot(d)) best = i;
+    }
+    if (best != last) patch->corners[static_cast<std::size_t>(patch->size++)] = P.to_3d(poly[best]);
+    last = best;
+  }
+}
+
+// Sutherland-Hodgman step: the part of convex polygon `in` (n points) on the inner (left) side of
+// the line through a along ab, into `out`; returns its size (at most n + 1).
+int clip_by_edge(const Vector2* in, int n, const Vector2& a, const Vector2& ab, Vector2* out) {
+  int m = 0;
+  double sp = cross_2d(ab, in[0] - a);
+  for (int k = 0; k < n; ++k) {  // edge p -> q (no modulo: it costs a division)
+    const Vector2& p = in[k];
+    const Vector2& q = in[k + 1 < n ? k + 1 : 0];
+    const double sq = cross_2d(ab, q - a);
+    if (sp >= 0) out[m++] = p;
+    if ((sp >= 0) != (sq >= 0)) out[m++] = p + (q - p) * (sp / (sp - sq));
+    sp = sq;
+  }
+  return m;
+}
+
+// Centroid and polygon of the overlap of two convex faces given in plane P (the environment face's
+// plane, `clip` counter-clockwise about P.n). `poly` holds the subject (n points) on entry; `poly`
+// and `scratch` hold n + clip_n points each.
+bool overlap_centroid(Vector2* poly, int n, Vector2* scratch, const Vector2* clip, int clip_n,
+                      const FacePlane& P, Vector3& centroid, ContactPatch* patch) {
+  for (int i = 0; i < clip_n && n > 0; ++i) {
+    const Vector2& a = clip[i];
+    n = clip_by_edge(poly, n, a, clip[i + 1 < clip_n ? i + 1 : 0] - a, scratch);
+    std::swap(poly, scratch);
+  }
+  if (n < 3) return false;
+  Vector2 c = Vector2::Zero();
   double area = 0;
-  for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
-    const double w = (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).dot(n);
+  for (int i = 1; i + 1 < n; ++i) {
+    const double w = cross_2d(poly[i] - poly[0], poly[i + 1] - poly[0]);
     c += w * (poly[0] + poly[i] + poly[i + 1]) / 3.0;
     area += w;
   }
   if (std::abs(area) <= 1e-18) return false;
-  centroid = c / area;
-  *patch = patch_of(poly, n);
+  centroid = P.to_3d(c / area);
+  patch_of(poly, n, P, patch);
   return true;
 }
 
@@ -170,7 +204,8 @@ Feature support_feature(const Polyhedron& P, const Pose& X_WP, const Vector3& u_
     const double c = P.faces()[f].normal_O.dot(u);
     if (c > best_cos) best_cos = c, best_face = f;
   }
-  if (best_face >= 0 && best_cos >= std::cos(tol.angle_rad)) {
+  const AngleBounds& bound = angle_bounds(tol.angle_rad);
+  if (best_face >= 0 && best_cos >= bound.cos) {
     if (misalignment) *misalignment = std::acos(std::min(1.0, best_cos));
     return make_feature(P, FeatureType::face, best_face);
   }
@@ -182,7 +217,7 @@ Feature support_feature(const Polyhedron& P, const Pose& X_WP, const Vector3& u_
     const double drop = d.dot(u) / d.norm();  // sine of the edge's tilt out of the tangent plane
     if (drop < best_drop) best_drop = drop, best_edge = e;
   }
-  if (best_edge >= 0 && best_drop <= std::sin(tol.angle_rad)) {
+  if (best_edge >= 0 && best_drop <= bound.sin) {
     if (misalignment) *misalignment = std::asin(std::clamp(best_drop, 0.0, 1.0));
     return make_feature(P, FeatureType::edge, best_edge);
   }
@@ -236,7 +271,7 @@ Feature located_feature(const Polyhedron& P, const Pose& X_WP, const Vector3& p_
     }
   }
   if (misalignment) *misalignment = 0;
-  const double cos_tol = std::cos(tol.angle_rad), sin_tol = std::sin(tol.angle_rad);
+  const double cos_tol = angle_bounds(tol.angle_rad).cos, sin_tol = angle_bounds(tol.angle_rad).sin;
   if (type == FeatureType::vertex) {
     double best_cos = -2;
     int best_face = -1;
@@ -300,7 +335,7 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
   else if (t1 == F::edge && t2 == F::vertex) c.type = ContactType::edge_vertex;
   else if (t1 == F::vertex && t2 == F::vertex) c.type = ContactType::vertex_vertex;
   else {
-    c.type = e1.cross(e2).norm() <= std::sin(tol.angle_rad) ? ContactType::edge_edge_parallel
+    c.type = e1.cross(e2).norm() <= angle_bounds(tol.angle_rad).sin ? ContactType::edge_edge_parallel
                                                               : ContactType::edge_edge_crossing;
   }
   // §6.3.2: the higher-order feature dominates, ties go to the environment feature, and the
@@ -328,17 +363,26 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
     const Face& A = M.faces()[f1.index];
     const Face& B = O.faces()[f2.index];
     if (A.convex_polygon && B.convex_polygon) {
-      // Scratch buffers reused across calls: no allocation once they have grown.
-      thread_local std::vector<Vector3> subject, clip;
-      subject.clear();
-      clip.clear();
-      for (int i : A.loop) {
-        const Vector3 p = X_WM * M.vertices()[i];
-        subject.push_back(p - n2 * n2.dot(p - c.c2_W));
+      // MO's face projected on the environment face's plane (subject), clipped by the
+      // environment face, in 2D. Small faces use the stack, larger ones scratch buffers reused
+      // across calls (no allocation once they have grown).
+      const FacePlane plane(c.c2_W, n2);
+      const int ns = static_cast<int>(A.loop.size()), nc = static_cast<int>(B.loop.size());
+      constexpr int kSmall = 16;
+      std::array<Vector2, 3 * kSmall> small;
+      thread_local std::vector<Vector2> large;
+      Vector2* buf = small.data();
+      if (ns + nc > kSmall) {
+        large.resize(3 * static_cast<std::size_t>(ns + nc));
+        buf = large.data();
       }
-      for (int i : B.loop) clip.push_back(X_WO * O.vertices()[i]);
+      Vector2* subject = buf;
+      Vector2* scratch = buf + (ns + nc);
+      Vector2* clip = buf + 2 * (ns + nc);
+      for (int i = 0; i < ns; ++i) subject[i] = plane.to_2d(X_WM * M.vertices()[A.loop[i]]);
+      for (int i = 0; i < nc; ++i) clip[i] = plane.to_2d(X_WO * O.vertices()[B.loop[i]]);
       Vector3 centroid;
-      if (overlap_centroid(subject, clip, n2, centroid, &c.patch_W)) {
+      if (overlap_centroid(subject, ns, scratch, clip, nc, plane, centroid, &c.patch_W)) {
         c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
         // The polygon on MO's face, like the contact point (it was clipped on the environment's).
         for (int i = 0; i < c.patch_W.size; ++i) {

@@ -541,7 +541,8 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   }
   auto configure = [&](double s) {
     for (std::size_t k = 0; k < nf; ++k) {
-      if (frame_needed_[k]) Xs_[k] = s == 0 ? X0_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
+      // s = 1 is the commanded pose itself (the pose the frame gets when the step completes).
+      if (frame_needed_[k]) Xs_[k] = s == 0 ? X0_[k] : s == 1 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s));
     }
   };
   auto feasible = [&](const std::vector<UnitState>& st, int* worst) {
@@ -571,19 +572,33 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     const int kb = bodies_[units_[i].env_body].frame;
     const Vector3 n = (st.pB - st.pA) / st.d;
     auto pose_at = [&](int f, double s) {
-      return s == 0 ? X0_[f] : Pose(X0_[f] * exp_se3(twists_[f], s));
+      return s == 0 ? X0_[f] : s == 1 ? X1_[f] : Pose(X0_[f] * exp_se3(twists_[f], s));
     };
-    const Vector3 x_F = pose_at(k, s_ref).inverse() * st.pA;
-    const Vector3 x_G = kb >= 0 ? Vector3(pose_at(kb, s_ref).inverse() * st.pB) : st.pB;
+    auto translates_only = [&](int f) { return twists_[f].omega.isZero(0.0); };
+    // A point fixed in frame f at x (f coordinates) at parameter s, in W. A frame that only
+    // translates carries its points along X0 x + s R0 v, exactly and without exp_se3.
+    auto point_at = [&](int f, const Vector3& x, double s) -> Vector3 {
+      if (s == 0) return X0_[f] * x;
+      if (s == 1) return X1_[f] * x;
+      if (translates_only(f)) return X0_[f] * x + s * (X0_[f].linear() * twists_[f].v);
+      return pose_at(f, s) * x;
+    };
+    auto in_frame = [&](int f, double s, const Vector3& p_W) -> Vector3 {  // inverse of point_at
+      const Pose X = s == 0 ? X0_[f] : pose_at(f, s);
+      return X.linear().transpose() * (p_W - X.translation());
+    };
+    const Vector3 x_F = in_frame(k, s_ref, st.pA);
+    const Vector3 x_G = kb >= 0 ? in_frame(kb, s_ref, st.pB) : st.pB;
     const double thr = thresholds_[i];
     auto h = [&](double s) {
-      const Vector3 pB = kb >= 0 ? Vector3(pose_at(kb, s) * x_G) : st.pB;
-      return n.dot(pB - pose_at(k, s) * x_F) - thr;
+      const Vector3 pB = kb >= 0 ? point_at(kb, x_G, s) : st.pB;
+      return n.dot(pB - point_at(k, x_F, s)) - thr;
     };
     // Velocity of a point fixed in frame f at x (in f) at parameter s, in W.
     auto point_velocity = [&](int f, const Vector3& x, double s) -> Vector3 {
       if (f < 0) return Vector3::Zero();
-      return pose_at(f, s).linear() * (twists_[f].omega.cross(x) + twists_[f].v);
+      const Vector3 v_F = twists_[f].omega.cross(x) + twists_[f].v;
+      return s == 0 || translates_only(f) ? Vector3(X0_[f].linear() * v_F) : Vector3(pose_at(f, s).linear() * v_F);
     };
     auto point_speed = [&](int f, const Vector3& x) {  // constant along the screw
       return f < 0 ? 0.0 : (twists_[f].v + twists_[f].omega.cross(x)).norm();
@@ -608,7 +623,9 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     const double hb = h(b);
     const double sag = (angular_speed(k) * point_speed(k, x_F) + angular_speed(kb) * point_speed(kb, x_G)) *
                        (b - a) * (b - a) / 8.0;
-    if (hb >= -delta && std::min(ha, hb) > sag) return b;  // no contact within [a, b]
+    // h >= chord - sag >= min(ha, hb) - sag on [a, b]: when that stays above -delta no sample
+    // below could find a crossing (sliding contacts, h ~ 0 all along, end here).
+    if (std::min(ha, hb) - sag >= -delta) return b;  // no contact within [a, b]
     if (angular_speed(k) == 0.0 && angular_speed(kb) == 0.0 && hb < -delta) {
       // Pure translation: h is linear and Eq. 9 is exact, t = -(d - eps) / delta_d.
       const double s = a + (b - a) * ha / (ha - hb);
