@@ -350,4 +350,16 @@ SingularityMeasure singularity_measure(const RobotModel& model, const Joints& q,
   return measure;
 }
 
+Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W) {
+  const geometry::Pose X_W6 =
+      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
+  const IkResult r = inverse_kinematics(model, model.X_WB.inverse() * X_W6);
+  for (const char* branch : kStartBranchOrder) {
+    const IkSolution* s = r.find(branch);
+    if (s != nullptr && s->within_limits) return s->q;
+  }
+  throw std::invalid_argument("no joint configuration within limits puts the flange down at " +
+                              geometry::to_string(X_W6));
+}
+
 }  // namespace teleprog::robot

@@ -106,6 +106,15 @@ IkResult inverse_kinematics(const RobotModel& model, const geometry::Pose& X_B6,
 IkResult inverse_kinematics_tool(const RobotModel& model, const geometry::Pose& X_BT,
                                  const IkOptions& options = {});
 
+/// The branch order of the default start configurations: right arm, elbow down first.
+inline constexpr const char* kStartBranchOrder[] = {"rdn", "run", "lun", "ldn", "ruf", "luf", "rdf", "ldf"};
+
+/// The flange-down joint configuration (R_W6 = diag(1, -1, -1)) with the flange origin at p_W (world
+/// frame, via model.X_WB): the first branch of kStartBranchOrder within the joint limits. The
+/// workcell's and the station's default start.
+/// @throws std::invalid_argument naming the pose when no branch reaches it within the limits.
+Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W);
+
 /// Point whose velocity the Jacobian maps.
 enum class JacobianPoint { kFlange, kTool };
 

@@ -75,18 +75,6 @@ const char* status_name(CommandStatus::State s) { return transport::state_name(s
 
 }  // namespace
 
-robot::Joints flange_down_configuration(const robot::RobotModel& model, const geometry::Vector3& p_W) {
-  const geometry::Pose X_WE =
-      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
-  const auto r = robot::inverse_kinematics(model, model.X_WB.inverse() * X_WE);
-  for (const char* branch : {"rdn", "run", "lun", "ldn", "ruf", "luf", "rdf", "ldf"}) {
-    const auto* s = r.find(branch);
-    if (s != nullptr && s->within_limits) return s->q;
-  }
-  throw std::invalid_argument("no joint configuration within limits puts the flange down at " +
-                              geometry::to_string(X_WE));
-}
-
 WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::RobotModel& model,
                                RunnerOptions options)
     : scenario_(scenario),
@@ -98,7 +86,7 @@ WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::
   const sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
   // Default start: flange down in front of the robot, clear of a table top at the base height.
   const robot::Joints q0 = options_.q0 ? *options_.q0
-                                       : flange_down_configuration(model_, model_.X_WB * geometry::Vector3(0.65, -0.15, 0.30));
+                                       : robot::flange_down_configuration(model_, model_.X_WB * geometry::Vector3(0.65, -0.15, 0.30));
   sim_ = std::make_unique<sim::WorkcellSim>(model_, objects, sim_opts, q0);
   controller_ = std::make_unique<control::HybridController>(sim_->dynamic_model(),
                                                             controller_params(scenario_.workcell, sim_opts));

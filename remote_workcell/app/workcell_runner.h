@@ -113,8 +113,5 @@ class WorkcellRunner {
   std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;
 };
 
-/// The flange-down joint configuration above a point (IK within limits, elbow up preferred).
-/// @throws std::invalid_argument when no branch reaches it within the limits.
-robot::Joints flange_down_configuration(const robot::RobotModel& model, const geometry::Vector3& p_W);
 
 }  // namespace teleprog::workcell

@@ -5,6 +5,7 @@
 #include "remote_workcell/app/workcell_runner.h"
 
 #include "common/lang/parser.h"
+#include "common/robot/kinematics.h"
 #include "common/robot/robot_model.h"
 #include "remote_workcell/sim/workcell_sim.h"
 
@@ -62,7 +63,7 @@ RunnerOptions start_at_the_peg() {
   // Fingertips (151.25 mm below the flange) 25 mm above the support, around the peg, so they
   // stay 10 mm above the plate when the peg is 15 mm deep.
   RunnerOptions o;
-  o.q0 = flange_down_configuration(puma(), geometry::Vector3(kPegX, kPegY, kPlateTop + 0.025 + 0.15125));
+  o.q0 = robot::flange_down_configuration(puma(), geometry::Vector3(kPegX, kPegY, kPlateTop + 0.025 + 0.15125));
   return o;
 }
 
