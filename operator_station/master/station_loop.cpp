@@ -54,7 +54,12 @@ const LoopStep& KinestheticLoop::step(const HandleSample& sample) {
     }
   }
   const Pose X_WE_before = world_.X_WE();
+  if (guard_ != nullptr) {
+    X_WF_before_.clear();
+    for (std::size_t k = 1; k < world_.frame_count(); ++k) X_WF_before_.push_back(world_.frame_pose(static_cast<int>(k)));
+  }
   last_ = &world_.step(f.filtered);
+  if (guard_ != nullptr) last_ = &guarded(X_WE_before, X_WF_before_);
   constraints_ = last_->constraints;
   modes_.update_contacts(constraints_);
   out_.achieved_E = geometry::from_pose(X_WE_before.inverse() * last_->X_WE);
@@ -73,6 +78,24 @@ const LoopStep& KinestheticLoop::step(const HandleSample& sample) {
   out_.device = device_.update(dt);
   out_.device_state = device_.state();
   return out_;
+}
+
+const world::StepResult& KinestheticLoop::guarded(const Pose& X_WE_before, const std::vector<Pose>& X_WF_before) {
+  const world::StepResult& r = *last_;
+  if (r.status == world::StepStatus::refused_unwanted_collision || r.status == world::StepStatus::invalid_command) {
+    return r;  // nothing moved
+  }
+  out_.guard = guard_->follow(r.X_WE);
+  if (out_.guard.accepted) return r;
+  // The arm cannot follow: the world goes back to where the step started (a teleport of the
+  // motion just checked, so no collision check is needed) and the cycle reports a refusal.
+  refused_ = world_.relocate(X_WE_before, X_WF_before);
+  refused_.status = out_.guard.collision ? world::StepStatus::refused_unwanted_collision
+                                         : world::StepStatus::refused_kinematics;
+  refused_.fraction = 0.0;
+  refused_.blocking_1 = out_.guard.object_1;
+  refused_.blocking_2 = out_.guard.object_2;
+  return refused_;
 }
 
 }  // namespace teleprog::master

@@ -11,6 +11,9 @@
 #include "operator_station/master/source.h"
 #include "operator_station/world/world.h"
 
+#include <string>
+#include <vector>
+
 namespace teleprog::master {
 
 struct LoopParams {
@@ -24,6 +27,25 @@ struct LoopParams {
   std::uint32_t clutch_button_mask = 0;  ///< buttons that hold the manual clutch (0: none)
 };
 
+/// What a guard says of the virtual world's achieved motion.
+struct GuardVerdict {
+  bool accepted = true;
+  bool collision = false;            ///< refused by an unwanted collision (else by the kinematics)
+  std::string object_1, object_2;    ///< the colliding pair (robot body first) when collision
+  std::string message;               ///< names the joint, limit or both objects; "" when accepted
+};
+
+/// A check the virtual world's achieved motion must also pass before the master follows it: the
+/// arm behind the tool (joint limits, workspace, links against the scene; seed §5.1, §5.6). A
+/// port: the station's application plugs the kinematic slave in; the loop has none by default.
+class MotionGuard {
+ public:
+  virtual ~MotionGuard() = default;
+  /// The world moved E to X_WE (world frame) in this cycle: follow it, or refuse and stay where
+  /// the guard was. Called from the real-time loop: must not throw.
+  virtual GuardVerdict follow(const Pose& X_WE) = 0;
+};
+
 struct LoopStep {
   Displacement commanded_E;  ///< operator's Δd for the slave, in E
   Displacement achieved_E;   ///< motion the virtual slave made, in E
@@ -34,6 +56,7 @@ struct LoopStep {
   DeviceUpdate device;
   Wrench rendered_B;           ///< virtual-coupling wrench on the handle, master base frame
   bool push_attach_failed = false;  ///< pushing needs the gripper itself as MO (world.h)
+  GuardVerdict guard;               ///< the guard's verdict on this cycle's motion (accepted if none)
 };
 
 class KinestheticLoop {
@@ -44,7 +67,12 @@ class KinestheticLoop {
 
   filter::ModeController& modes() { return modes_; }
   MasterDevice& device() { return device_; }
+  /// The world step of the last cycle; when the guard refused its motion, the world back where
+  /// it was with status refused_unwanted_collision or refused_kinematics and the pair named.
   const world::StepResult& last_world() const { return *last_; }
+  /// Every achieved motion must also pass `guard` (not owned; nullptr: none). It must be at the
+  /// world's current E.
+  void set_guard(MotionGuard* guard) { guard_ = guard; }
   /// Handle pose in the master base frame.
   Pose X_BH() const { return device_.X_BM() * params_.X_MH; }
 
@@ -55,6 +83,11 @@ class KinestheticLoop {
   MasterDevice device_;
   filter::ModeController modes_;
   const world::StepResult* last_ = nullptr;
+  /// Undoes the world step when the guard refuses its motion; returns the result to publish.
+  const world::StepResult& guarded(const Pose& X_WE_before, const std::vector<Pose>& X_WF_before);
+  MotionGuard* guard_ = nullptr;
+  world::StepResult refused_;         // the world's state after an undone step, marked refused
+  std::vector<Pose> X_WF_before_;     // frames 1..n before the step (scratch)
   filter::ConstraintSet constraints_;
   LoopStep out_;
 };

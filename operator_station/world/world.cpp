@@ -16,6 +16,7 @@ const char* to_string(StepStatus s) {
     case StepStatus::stopped_at_contact: return "stopped_at_contact";
     case StepStatus::refused_unwanted_collision: return "refused_unwanted_collision";
     case StepStatus::invalid_command: return "invalid_command";
+    case StepStatus::refused_kinematics: return "refused_kinematics";
   }
   return "?";
 }

@@ -37,6 +37,9 @@ enum class StepStatus {
   stopped_at_contact,          ///< a wanted pair reached d = epsilon: fraction t < 1 applied
   refused_unwanted_collision,  ///< an unwanted pair would collide: no motion (t = 0)
   invalid_command,             ///< non-finite commanded pose: no motion
+  /// Set by the station loop, never by the World: the arm behind E cannot follow the motion
+  /// (joint limit, workspace, joint step; master::MotionGuard): no motion.
+  refused_kinematics,
 };
 const char* to_string(StepStatus s);
 
@@ -73,6 +76,8 @@ class World {
   /// Adds a frame moved by the caller (e.g. a PUMA link frame); returns its id.
   FrameId add_frame(const std::string& name, const Pose& X_WF);
   const Pose& frame_pose(FrameId f) const { return frames_.at(f).X_WF; }
+  /// Frames including E (frame 0).
+  std::size_t frame_count() const { return frames_.size(); }
   const Pose& X_WE() const { return frames_[kEndEffector].X_WF; }
   /// Moves frames without any collision check (initialisation, teleport).
   void set_frame_pose(FrameId f, const Pose& X_WF);

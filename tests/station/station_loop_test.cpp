@@ -102,6 +102,66 @@ TEST(KinestheticLoop, AutomaticReindexingReturnsHomeWithoutMovingTheSlave) {
   EXPECT_TRUE(loop.device().X_BM().isApprox(p.device.X_BM_home, 1e-12));
 }
 
+// Accepts every motion until E passes x_limit_m, then refuses like an arm at its reach.
+class FenceGuard final : public MotionGuard {
+ public:
+  explicit FenceGuard(double x_limit_m, bool collision) : x_limit_m_(x_limit_m), collision_(collision) {}
+  GuardVerdict follow(const Pose& X_WE) override {
+    ++calls;
+    GuardVerdict v;
+    if (X_WE.translation().x() <= x_limit_m_) return v;
+    v.accepted = false;
+    v.collision = collision_;
+    if (collision_) v.object_1 = "puma.link3", v.object_2 = "wall";
+    v.message = "fence";
+    return v;
+  }
+  int calls = 0;
+
+ private:
+  double x_limit_m_;
+  bool collision_;
+};
+
+TEST(KinestheticLoop, AMotionTheGuardRefusesIsUndoneFreezesTheMasterAndNamesThePair) {
+  for (const bool collision : {false, true}) {
+    world::World w = make_corner_world({});
+    KinestheticLoop loop(w, loop_params(1.0));
+    const double x0 = w.X_WE().translation().x();
+    FenceGuard fence(x0 + 0.01, collision);
+    loop.set_guard(&fence);
+    const LoopStep* st = nullptr;
+    Pose E_before = w.X_WE(), M_before = loop.device().X_BM();
+    int j = 0;
+    for (; j < 3000; ++j) {
+      E_before = w.X_WE();
+      M_before = loop.device().X_BM();
+      st = &loop.step(push(Vector3(3, 0, 0)));
+      if (!st->guard.accepted) break;
+    }
+    ASSERT_LT(j, 3000);
+    EXPECT_EQ(fence.calls, j + 1);
+    EXPECT_EQ(st->guard.message, "fence");
+    // Nothing moved: the world is back where the cycle started, the master was not backdriven.
+    EXPECT_TRUE(w.X_WE().isApprox(E_before, 1e-15));
+    EXPECT_TRUE(loop.device().X_BM().isApprox(M_before, 1e-15));
+    EXPECT_TRUE(st->achieved_E.is_zero());
+    const world::StepResult& r = loop.last_world();
+    EXPECT_EQ(r.status, collision ? world::StepStatus::refused_unwanted_collision : world::StepStatus::refused_kinematics);
+    EXPECT_EQ(st->world_status, r.status);
+    EXPECT_EQ(r.fraction, 0.0);
+    EXPECT_EQ(r.blocking_1, collision ? "puma.link3" : "");
+    EXPECT_EQ(r.blocking_2, collision ? "wall" : "");
+    // The operator feels the refused motion as resistance.
+    EXPECT_LT(st->rendered_B.f.x(), 0.0);
+    // Backing off is followed again.
+    bool back = false;
+    for (int k = 0; k < 100 && !back; ++k) back = loop.step(push(Vector3(-3, 0, 0))).guard.accepted;
+    EXPECT_TRUE(back);
+    EXPECT_LT(w.X_WE().translation().x(), x0 + 0.01);
+  }
+}
+
 TEST(LoopParams, RejectsANonPositivePeriodNamingTheField) {
   world::World w = make_corner_world({});
   LoopParams p;
