@@ -1,5 +1,7 @@
 #include "operator_station/app/live_session.h"
 
+#include "operator_station/app/arm_guard.h"
+
 #include "common/log/log.h"
 #include "common/robot/geometry.h"
 #include "common/robot/kinematics.h"
@@ -89,6 +91,13 @@ world::Scene scene_of(const scenario::Scenario& s) {
   return scene;
 }
 
+// The arm at the session's start (the workcell runner's default when the scenario gives none).
+robot::Joints start_configuration(const scenario::Scenario& s) {
+  const auto& model = s.robot.model;
+  if (s.robot.initial_given) return s.robot.q0;
+  return robot::flange_down_configuration(model, model.X_WB * Vector3(0.65, -0.15, 0.30));
+}
+
 }  // namespace
 
 geometry::Pose LiveSession::initial_X_WE(const scenario::Scenario& s) {
@@ -122,12 +131,16 @@ world::Object LiveSession::tool_object(double opening_m, const geometry::Pose& X
   return o;
 }
 
+LiveSession::~LiveSession() = default;
+
 LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig config)
     : config_(std::move(config)),
       X_WB_(scenario.robot.model.X_WB),
       scene_(scene_of(scenario)),
       gripper_opening_m_(scenario.robot.gripper_opening_m.value_or(0.06)),
       loop_params_(loop_params_for(scenario, config_.loop_rate_hz)),
+      model_(scenario.robot.model),
+      q_start_(start_configuration(scenario)),
       op_(plan_of(scenario), loop_params_),
       gen_(config_.generator),
       supervisor_(config_.supervisor) {
@@ -138,10 +151,10 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
   world::Scene with_tool = scene_;
   with_tool.objects.push_back(tool_object(gripper_opening_m_, initial_X_WE(scenario)));
   scripted::check_plan(op_.plan(), with_tool);
-  rebuild_world(initial_X_WE(scenario));
+  rebuild_world(initial_X_WE(scenario), true);
 }
 
-void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
+void LiveSession::rebuild_world(const geometry::Pose& X_WE, bool at_start) {
   // What rides on E as MO: the pushed object while pushing (§6.4: rigidly attached), else the
   // grasped one, else the tool itself. A grasped object that pushes rides on E as well.
   const std::string& attached = !pushed_.empty() ? pushed_ : held_;
@@ -203,11 +216,44 @@ void LiveSession::rebuild_world(const geometry::Pose& X_WE) {
   } else if (moved_m > 0) {
     log::info("moved the virtual tool {:.6f} m out of penetration", moved_m);
   }
+  rebuild_arm(at_start);
   make_loop();
+}
+
+void LiveSession::rebuild_arm(bool at_start) {
+  const Pose X_WE = world_->X_WE();
+  // Where it is when its flange is at E (every rebuild but a rollback), else the configuration
+  // for E on its branch.
+  const robot::Joints q_near = arm_ ? arm_->q() : q_start_;
+  std::optional<robot::Joints> q;
+  if ((model_.X_WB * robot::flange_pose(model_, q_near)).isApprox(X_WE, 1e-12)) {
+    q = q_near;
+  } else {
+    q = ArmGuard::configuration_for(model_, X_WE, q_near);
+  }
+  arm_.reset();
+  world::Scene scene = scene_;
+  ArmGuardOptions o;
+  o.world = config_.world;
+  o.opening_m = gripper_opening_m_;
+  o.held = held_;
+  if (!pushed_.empty()) o.ignored.push_back(pushed_);
+  for (auto& obj : scene.objects) {
+    if (obj.name == held_) obj.X_WO = X_WE * X_EO_held_;
+  }
+  try {
+    if (!q) throw std::invalid_argument("no joint configuration within the limits puts the flange at " + geometry::to_string(X_WE));
+    arm_ = std::make_unique<ArmGuard>(scene, model_, *q, o);
+  } catch (const std::invalid_argument& e) {
+    if (at_start) throw std::invalid_argument(std::string("the arm at the session's start: ") + e.what());
+    log::warn("the virtual arm cannot follow E here ({}); its joint-limit and collision checks are off until the "
+              "next rebuild of the model", e.what());
+  }
 }
 
 void LiveSession::make_loop() {
   loop_ = std::make_unique<master::KinestheticLoop>(*world_, loop_params_);
+  loop_->set_guard(arm_.get());
   if (!pushed_.empty()) {  // a rebuild while pushing carries the push over
     push_state_.pushed_object = world_->find_body(pushed_);
     loop_->modes().resume_push(push_state_);
@@ -319,9 +365,16 @@ void LiveSession::cycle(double t_s) {
   if (ls.push_attach_failed && pushed_.empty()) begin_push();
   if (!pushed_.empty() && world_->held().empty()) end_push();
   const world::StepResult& w = loop_->last_world();
-  const bool refused = w.status == world::StepStatus::refused_unwanted_collision;
-  if (refused && !refusing_) ++unwanted_collisions_;
-  refusing_ = refused;
+  const bool collision = w.status == world::StepStatus::refused_unwanted_collision;
+  const bool kinematics = w.status == world::StepStatus::refused_kinematics;
+  if ((collision || kinematics) && !refusing_) {
+    collision ? ++unwanted_collisions_ : ++arm_refusals_;
+    refusal_ = !ls.guard.accepted ? ls.guard.message
+                                  : "unwanted collision: '" + w.blocking_1 + "' would hit '" + w.blocking_2 + "'";
+    log::warn("t {:.3f} s, plan step {}: motion refused, master frozen: {}", t_s, op_.current_step(), refusal_);
+  }
+  refusing_ = collision || kinematics;
+  if (!refusing_) refusal_.clear();
   max_penetration_m_ = std::max(max_penetration_m_, -w.min_distance_m);
   trace_contacts(t_s, w);
 
@@ -358,6 +411,7 @@ void LiveSession::cycle(double t_s) {
 
   if (op_.failed()) {
     failure_ = "the operator's plan failed in the virtual world: " + op_.failure();
+    if (!refusal_.empty()) *failure_ += " (its last motions were refused: " + refusal_ + ")";
     return;
   }
   if (op_.done()) {

@@ -23,6 +23,12 @@
 // and at once during a rollback. Applying rebuilds the World (it has no API to move a fixed
 // object) and the kinesthetic loop on it, E and the tool where they were.
 //
+// The arm. Every motion the World achieves is followed by the kinematic PUMA 560 (ArmGuard,
+// arm_guard.h), started at the scenario's initial_configuration (else flange down at the
+// workcell's default start) and rebuilt with the World: a motion beyond a joint limit or the
+// workspace, or one that puts a link into a scene object (or the held object into the arm), is
+// refused, the master freezes and the refusal is logged naming the joint, limit or both bodies.
+//
 // A plain step object on injected time: no clock, thread or I/O.
 
 #include "common/scenario/scenario.h"
@@ -40,6 +46,8 @@
 #include <vector>
 
 namespace teleprog::station {
+
+class ArmGuard;
 
 struct LiveSessionConfig {
   supervisor::SupervisorConfig supervisor;
@@ -66,6 +74,9 @@ class LiveSession {
   /// @throws std::invalid_argument when the scenario has no plan or no source file, names an
   /// object "tool", or a parameter is invalid; config::Error from the plan (check_plan too).
   LiveSession(const scenario::Scenario& scenario, LiveSessionConfig config);
+  ~LiveSession();
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
 
   void on_stream(StreamSink sink) { sink_ = std::move(sink); }
 
@@ -86,8 +97,14 @@ class LiveSession {
   ProgramSummary summary() const;
 
   const supervisor::Supervisor& supervisor() const { return supervisor_; }
-  /// Unwanted collisions the virtual world refused (counted once per episode of refusals).
+  /// Unwanted collisions the virtual world refused, the arm's included (counted once per
+  /// episode of refusals).
   std::uint64_t unwanted_collisions() const { return unwanted_collisions_; }
+  /// Motions the arm could not follow for its kinematics (joint limit, workspace, joint step),
+  /// counted once per episode of refusals.
+  std::uint64_t arm_refusals() const { return arm_refusals_; }
+  /// The arm following E (nullptr while it cannot reach E, see rebuild_arm).
+  const ArmGuard* arm() const { return arm_.get(); }
   /// Deepest penetration seen in the virtual world (0 when the world never interpenetrated).
   double max_penetration_m() const { return max_penetration_m_; }
   /// The virtual wrist E in W now (the workcell's flange when the task is done).
@@ -120,7 +137,11 @@ class LiveSession {
   /// The seq the next submitted command will get.
   std::uint64_t next_seq() const;
   void submit(cmdgen::GeneratedStream stream, double now_s);
-  void rebuild_world(const geometry::Pose& X_WE);
+  void rebuild_world(const geometry::Pose& X_WE, bool at_start = false);
+  /// The arm at the World's E, in the current model, holding what the session holds. At the start
+  /// a failure throws; later (a rollback to a pose the arm cannot take) it is logged and the arm
+  /// checks stay off until the next rebuild.
+  void rebuild_arm(bool at_start);
   /// Grasp and release change what the World holds (the object instead of the tool), so they
   /// rebuild it; every other event goes to scripted::apply_events.
   void apply_events(const scripted::OperatorOutput& out);
@@ -146,7 +167,10 @@ class LiveSession {
   std::map<int, std::pair<std::string, geometry::Pose>> held_at_step_;
   double gripper_opening_m_;
   master::LoopParams loop_params_;
+  robot::RobotModel model_;
+  robot::Joints q_start_;  // the arm at the session's start
   std::unique_ptr<world::World> world_;
+  std::unique_ptr<ArmGuard> arm_;
   std::unique_ptr<master::KinestheticLoop> loop_;
   scripted::ScriptedOperator op_;
   cmdgen::CommandGenerator gen_;
@@ -169,6 +193,8 @@ class LiveSession {
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed/dropped
   std::optional<std::string> failure_;
   std::uint64_t unwanted_collisions_ = 0;
+  std::uint64_t arm_refusals_ = 0;
+  std::string refusal_;  // why the current episode of refusals refuses ("" none)
   std::string traced_contacts_;  // the last contacts trace_contacts logged
   bool refusing_ = false;
   double max_penetration_m_ = 0.0;

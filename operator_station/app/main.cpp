@@ -117,6 +117,7 @@ int run_session(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, Se
   report.downlink_bytes = downlink_bytes;
   if constexpr (std::is_same_v<Session, tp::station::LiveSession>) {
     report.unwanted_collisions = session.unwanted_collisions();
+    report.arm_refusals = session.arm_refusals();
     report.max_penetration_m = session.max_penetration_m();
     if (last_state) {
       // The remote flange as last reported against the virtual wrist.

@@ -43,6 +43,7 @@ std::string to_json(const RunReport& r) {
   j["uplink_bytes"] = s.stats.uplink_bytes;
   j["downlink_bytes"] = r.downlink_bytes;
   j["unwanted_collisions"] = optional_json(r.unwanted_collisions);
+  j["arm_refusals"] = optional_json(r.arm_refusals);
   j["max_penetration_m"] = optional_json(r.max_penetration_m);
   j["final_pose_error_m"] = optional_json(r.final_pose_error_m);
   j["final_pose_error_rad"] = optional_json(r.final_pose_error_rad);

@@ -31,6 +31,7 @@ struct RunReport {
   ProgramSummary summary;
   std::uint64_t downlink_bytes = 0;
   std::optional<std::uint64_t> unwanted_collisions;  ///< virtual-world runs only
+  std::optional<std::uint64_t> arm_refusals;         ///< virtual-world runs only
   std::optional<double> max_penetration_m;
   std::optional<double> final_pose_error_m;
   std::optional<double> final_pose_error_rad;

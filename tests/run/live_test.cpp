@@ -114,6 +114,29 @@ TEST(LiveSession, TheReportCarriesTheVirtualWorldFigures) {
   EXPECT_LT(*r.final_pose_error_rad, 0.05);
 }
 
+TEST(LiveSession, AMoveOutOfTheArmsReachIsRefusedAndTheFailedStepSaysWhy) {
+  // table_slide.yaml with its first target 1.2 m in front of the robot, beyond the PUMA's reach
+  // (~0.86 m to the wrist centre); the tool itself is free all the way there.
+  std::ifstream in(kScenario);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = std::regex_replace(text.str(), std::regex(R"(xyz_m: \[0\.65, -0\.15, 0\.24\])"),
+                                        "xyz_m: [1.2, -0.15, 0.24]");
+  yaml = std::regex_replace(yaml, std::regex(R"(speed_m_per_s: 0\.05)"), "speed_m_per_s: 0.05\n    timeout_s: 15");
+  ASSERT_NE(yaml, text.str()) << "the first target of table_slide.yaml changed";
+  const std::string path = TELEPROG_BINARY_DIR "/live_test_reach.yaml";
+  std::ofstream(path) << yaml;
+  const auto r = run_scenario(options(path, "lan"));
+  std::remove(path.c_str());
+  EXPECT_FALSE(r.summary.success);
+  ASSERT_TRUE(r.arm_refusals.has_value());
+  EXPECT_EQ(*r.arm_refusals, 1u) << "one episode of refusals: the operator keeps pushing at the limit";
+  EXPECT_EQ(r.unwanted_collisions.value_or(99), 0u);
+  EXPECT_NE(r.summary.failure_reason.find("timeout"), std::string::npos) << r.summary.failure_reason;
+  EXPECT_NE(r.summary.failure_reason.find("workspace"), std::string::npos) << r.summary.failure_reason;
+  EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0);
+}
+
 TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
   auto a = run_scenario(options(kScenario, "leo_tdrss"));
   auto b = run_scenario(options(kScenario, "leo_tdrss"));

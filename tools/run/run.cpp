@@ -103,6 +103,7 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
   if constexpr (std::is_same_v<Session, station::LiveSession>) {
     // Virtual-world figures: the operator's model against what really happened remotely.
     report.unwanted_collisions = session.unwanted_collisions();
+    report.arm_refusals = session.arm_refusals();
     report.max_penetration_m = session.max_penetration_m();
     const geometry::Pose X_WE_remote = workcell.observe().X_WE;
     report.final_pose_error_m = geometry::translation_distance(session.virtual_X_WE(), X_WE_remote);
@@ -226,6 +227,9 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   if (!j.at("unwanted_collisions").is_null()) {
     report.unwanted_collisions = j.at("unwanted_collisions").get<std::uint64_t>();
     report.max_penetration_m = j.at("max_penetration_m").get<double>();
+  }
+  if (j.contains("arm_refusals") && !j.at("arm_refusals").is_null()) {
+    report.arm_refusals = j.at("arm_refusals").get<std::uint64_t>();
   }
   if (!j.at("final_pose_error_m").is_null()) {
     report.final_pose_error_m = j.at("final_pose_error_m").get<double>();
