@@ -113,7 +113,7 @@ void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_
     timings.add(state, test::micros(t0, t1), engine, v.last_queries());
     ++i;
   }
-  timings.report(state);
+  timings.report(state, engine);
   state.counters["fcl_calls_per_step"] = queries / static_cast<double>(std::max<long long>(1, i));
   state.counters["contacts"] = static_cast<double>(contacts);
   state.counters["steps_ok"] = counts[static_cast<int>(SlaveStatus::ok)];
@@ -176,7 +176,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
   }
-  timings.report(state);
+  timings.report(state, engine);
   state.counters["steps_stopped"] = static_cast<double>(stopped);
   state.counters["steps_refused"] = static_cast<double>(refused);
   state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());

@@ -25,26 +25,35 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
   return std::chrono::duration<double, std::micro>(t1 - t0).count();
 }
 
+// The bare calls are timed in a replay after the run: step i's queries, in order, as one
+// iteration of a loop that makes only those FCL calls, the way a bare-FCL haptic loop would run
+// them (and in the same process, on the same shapes). The hot re-run of a step's queries right
+// after the step (which found the data in cache the step had just loaded) is reported too, as
+// bare_rerun_*: it is a lower bound, not what a loop doing only FCL calls sees.
 struct StepTimings {
-  std::vector<double> step_us, bare_us;
+  std::vector<double> step_us, bare_us, rerun_us;
+  std::vector<World::PairPose> queries;   // every step's queries, in order
+  std::vector<std::size_t> query_begin;   // step i's queries start at query_begin[i]
 
-  /// Records one step that took step_us_measured and times the bare FCL calls for its queries.
-  /// Sets the benchmark's manual iteration time to the step's.
+  /// Records one step that took step_us_measured and its queries (re-run once, hot). Sets the
+  /// benchmark's manual iteration time to the step's.
   void add(benchmark::State& state, double step_us_measured, const DistanceEngine& engine,
-           const std::vector<World::PairPose>& queries) {
-    Eigen::Vector3d pa, pb;
-    double sink = 0;
-    const auto t0 = BenchClock::now();
-    for (const auto& q : queries) sink += engine.bare_fcl_distance(q.shape_a, q.X_WA, q.shape_b, q.X_WB, &pa, &pb);
-    const auto t1 = BenchClock::now();
-    benchmark::DoNotOptimize(sink);
+           const std::vector<World::PairPose>& step_queries) {
     state.SetIterationTime(step_us_measured * 1e-6);
     step_us.push_back(step_us_measured);
-    bare_us.push_back(micros(t0, t1));
+    query_begin.push_back(queries.size());
+    queries.insert(queries.end(), step_queries.begin(), step_queries.end());
+    rerun_us.push_back(time_calls(engine, step_queries.data(), step_queries.size()));
   }
 
-  /// step/bare median and p99 [us] and their ratios.
-  void report(benchmark::State& state) const {
+  /// Replays the recorded queries (the bare loop), then sets step/bare median and p99 [us],
+  /// their ratios, and the hot re-run figures.
+  void report(benchmark::State& state, const DistanceEngine& engine) {
+    bare_us.clear();
+    for (std::size_t i = 0; i < query_begin.size(); ++i) {
+      const std::size_t end = i + 1 < query_begin.size() ? query_begin[i + 1] : queries.size();
+      bare_us.push_back(time_calls(engine, queries.data() + query_begin[i], end - query_begin[i]));
+    }
     const double step_med = percentile(step_us, 0.5), step_p99 = percentile(step_us, 0.99);
     const double bare_med = percentile(bare_us, 0.5), bare_p99 = percentile(bare_us, 0.99);
     state.counters["step_median_us"] = step_med;
@@ -53,6 +62,21 @@ struct StepTimings {
     state.counters["bare_fcl_p99_us"] = bare_p99;
     state.counters["ratio_median"] = step_med / std::max(1e-3, bare_med);
     state.counters["ratio_p99"] = step_p99 / std::max(1e-3, bare_p99);
+    state.counters["bare_rerun_median_us"] = percentile(rerun_us, 0.5);
+    state.counters["bare_rerun_p99_us"] = percentile(rerun_us, 0.99);
+  }
+
+ private:
+  static double time_calls(const DistanceEngine& engine, const World::PairPose* q, std::size_t n) {
+    Eigen::Vector3d pa, pb;
+    double sink = 0;
+    const auto t0 = BenchClock::now();
+    for (std::size_t k = 0; k < n; ++k) {
+      sink += engine.bare_fcl_distance(q[k].shape_a, q[k].X_WA, q[k].shape_b, q[k].X_WB, &pa, &pb);
+    }
+    const auto t1 = BenchClock::now();
+    benchmark::DoNotOptimize(sink);
+    return micros(t0, t1);
   }
 };
 

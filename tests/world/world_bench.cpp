@@ -99,7 +99,7 @@ void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
     timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
   }
-  timings.report(state);
+  timings.report(state, engine);
   state.counters["fcl_calls_per_step"] = queries;
   state.counters["contacts"] = static_cast<double>(contacts);
   state.counters["steps_ok"] = status_count[0];
