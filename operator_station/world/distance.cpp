@@ -114,6 +114,7 @@ PairDistance DistanceEngine::distance(int a, const Pose& X_WA, int b, const Pose
     ++stats_.refined;
   }
   const GjkResult g = gjk_distance(A, X_WA, B, X_WB, warm, 1e-13, 1e-12);
+  if (out.refined) stats_.refine_iterations += g.iterations;
   out.distance_m = g.distance_m;
   out.lower_bound_m = g.lower_bound_m;
   out.overlapping = g.overlapping;

@@ -57,6 +57,7 @@ class DistanceEngine {
   struct Stats {
     long long calls = 0;
     long long refined = 0;
+    long long refine_iterations = 0;  ///< GJK iterations of the refinements, summed
   };
   const Stats& stats() const { return stats_; }
 

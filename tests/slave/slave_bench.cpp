@@ -179,6 +179,9 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   timings.report(state, engine);
   state.counters["steps_stopped"] = static_cast<double>(stopped);
   state.counters["steps_refused"] = static_cast<double>(refused);
+  state.counters["refined_calls"] = static_cast<double>(engine.stats().refined);
+  state.counters["refine_iterations_per_call"] =
+      static_cast<double>(engine.stats().refine_iterations) / std::max<long long>(1, engine.stats().refined);
   state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());
   state.counters["fcl_calls_per_step"] = static_cast<double>(w.last_queries().size());
 }
