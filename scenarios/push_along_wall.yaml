@@ -34,13 +34,13 @@ scene:
       friction: 0.3
     - name: block
       shape: {type: box, size_m: [0.05, 0.05, 0.05]}
-      pose: {xyz_m: [0.66, -0.17495, 0.09505]}     # 0.05 mm off the wall and the table: in contact
+      pose: {xyz_m: [0.66, -0.1749, 0.0951]}       # epsilon (0.1 mm) off the wall and the table: in contact
       pushable: true
       mass_kg: 0.4
       friction: 0.3
 truth:
   offsets:
-    - {object: block, dxyz_m: [0.008, 0.00003, -0.00005]}
+    - {object: block, dxyz_m: [0.008, -0.00002, -0.0001]}
 workcell:
   # The guarded approach onto a pushable object must stop before the object slides: its
   # sliding friction is 0.3 x 0.4 kg x 9.81 = 1.2 N, so the contact guard is 0.8 N. The push

@@ -33,14 +33,14 @@ scene:
       friction: 0.3
     - name: block
       shape: {type: box, size_m: [0.05, 0.05, 0.05]}
-      pose: {xyz_m: [0.66, -0.15, 0.09505]}        # 0.05 mm above the table: in contact
+      pose: {xyz_m: [0.66, -0.15, 0.0951]}         # epsilon (0.1 mm) above the table: in contact
       pushable: true
       mass_kg: 1.0
       friction: 0.4
 truth:
   offsets:
     - {object: pusher, dxyz_m: [0.0, 0.0, -0.0005]}
-    - {object: block, dxyz_m: [0.008, 0.0, -0.00005]}
+    - {object: block, dxyz_m: [0.008, 0.0, -0.0001]}
 workcell:
   forces_N: {F_contact: 2.0, F_push: 6}
 plan:
