@@ -9,9 +9,9 @@
 # met"); the station rolls back, moves the block to its sensed pose and re-runs the approach,
 # which then meets the block; the push follows.
 #
-# Geometry: table top z = 0.07; wall face y = -0.20; block 5 cm at (0.66, -0.175), 0.05 mm off
-# the table and the wall in the model (in contact: within epsilon = 0.1 mm), 0.08 mm off the wall
-# in truth; flange down, fingers across y (6 cm apart): the finger on -y is centred on the block's
+# Geometry: table top z = 0.07; wall face y = -0.20; block 5 cm at (0.66, -0.175), epsilon
+# (0.1 mm) off the table and the wall in the model (in contact), 0.08 mm off the wall and on the
+# table in truth; flange down, fingers across y (6 cm apart): the finger on -y is centred on the block's
 # back face (x = 0.635), finger tips 2 cm above the table, the finger's front face 0.01 m ahead of
 # the flange axis. The workcell's contact guard is below the block's sliding friction (see below),
 # and the push preload is small (B.2: F_push on a P axis offsets the command by F_push / k).
