@@ -95,10 +95,12 @@ Vector3 toward(const Vector3& n, const Vector3& u) { return n.dot(u) < 0 ? Vecto
 
 // The plane of the environment face a face/face overlap is computed in: origin o, unit normal n,
 // in-plane axes u, v with u x v = n, so 2D cross products carry the sign of 3D ones about n.
+// Those of face F of a polyhedron posed at X_WO: the face's centroid and axes (Face::u_O, v_O),
+// in which its loop is Face::loop_2d whatever the pose.
 struct FacePlane {
   Vector3 o, n, u, v;
-  FacePlane(const Vector3& origin, const Vector3& normal)
-      : o(origin), n(normal), u(normal.unitOrthogonal()), v(normal.cross(u).normalized()) {}
+  FacePlane(const Face& F, const Pose& X_WO)
+      : o(X_WO * F.centroid_O), n(X_WO.linear() * F.normal_O), u(X_WO.linear() * F.u_O), v(X_WO.linear() * F.v_O) {}
   Eigen::Vector2d to_2d(const Vector3& p) const { return {u.dot(p - o), v.dot(p - o)}; }
   Vector3 to_3d(const Eigen::Vector2d& q) const { return o + q.x() * u + q.y() * v; }
 };
@@ -144,15 +146,31 @@ int clip_by_edge(const Vector2* in, int n, const Vector2& a, const Vector2& ab, 
   return m;
 }
 
+// Every point of `poly` (n points) lies on the inner side of every edge of `clip`.
+bool inside(const Vector2* poly, int n, const Vector2* clip, int clip_n) {
+  for (int i = 0; i < clip_n; ++i) {
+    const Vector2& a = clip[i];
+    const Vector2 ab = clip[i + 1 < clip_n ? i + 1 : 0] - a;
+    for (int k = 0; k < n; ++k) {
+      if (cross_2d(ab, poly[k] - a) < 0) return false;
+    }
+  }
+  return true;
+}
+
 // Centroid and polygon of the overlap of two convex faces given in plane P (the environment face's
 // plane, `clip` counter-clockwise about P.n). `poly` holds the subject (n points) on entry; `poly`
 // and `scratch` hold n + clip_n points each.
 bool overlap_centroid(Vector2* poly, int n, Vector2* scratch, const Vector2* clip, int clip_n,
                       const FacePlane& P, Vector3& centroid, ContactPatch* patch) {
-  for (int i = 0; i < clip_n && n > 0; ++i) {
-    const Vector2& a = clip[i];
-    n = clip_by_edge(poly, n, a, clip[i + 1 < clip_n ? i + 1 : 0] - a, scratch);
-    std::swap(poly, scratch);
+  // A subject inside the clip polygon (a small face resting on a larger one, the usual case) is
+  // its own overlap: clipping would copy it through every pass unchanged.
+  if (!inside(poly, n, clip, clip_n)) {
+    for (int i = 0; i < clip_n && n > 0; ++i) {
+      const Vector2& a = clip[i];
+      n = clip_by_edge(poly, n, a, clip[i + 1 < clip_n ? i + 1 : 0] - a, scratch);
+      std::swap(poly, scratch);
+    }
   }
   if (n < 3) return false;
   Vector2 c = Vector2::Zero();
@@ -366,23 +384,21 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
       // MO's face projected on the environment face's plane (subject), clipped by the
       // environment face, in 2D. Small faces use the stack, larger ones scratch buffers reused
       // across calls (no allocation once they have grown).
-      const FacePlane plane(c.c2_W, n2);
+      const FacePlane plane(B, X_WO);
       const int ns = static_cast<int>(A.loop.size()), nc = static_cast<int>(B.loop.size());
       constexpr int kSmall = 16;
-      std::array<Vector2, 3 * kSmall> small;
+      std::array<Vector2, 2 * kSmall> small;
       thread_local std::vector<Vector2> large;
       Vector2* buf = small.data();
       if (ns + nc > kSmall) {
-        large.resize(3 * static_cast<std::size_t>(ns + nc));
+        large.resize(2 * static_cast<std::size_t>(ns + nc));
         buf = large.data();
       }
       Vector2* subject = buf;
       Vector2* scratch = buf + (ns + nc);
-      Vector2* clip = buf + 2 * (ns + nc);
       for (int i = 0; i < ns; ++i) subject[i] = plane.to_2d(X_WM * M.vertices()[A.loop[i]]);
-      for (int i = 0; i < nc; ++i) clip[i] = plane.to_2d(X_WO * O.vertices()[B.loop[i]]);
       Vector3 centroid;
-      if (overlap_centroid(subject, ns, scratch, clip, nc, plane, centroid, &c.patch_W)) {
+      if (overlap_centroid(subject, ns, scratch, B.loop_2d.data(), nc, plane, centroid, &c.patch_W)) {
         c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
         // The polygon on MO's face, like the contact point (it was clipped on the environment's).
         for (int i = 0; i < c.patch_W.size; ++i) {

@@ -479,6 +479,13 @@ void Polyhedron::finish(double tolerance_m) {
     }
     face.centroid_O = total != 0 ? Vector3(c / total) : vertices_[loop[0]];
     face.offset_m = face.normal_O.dot(face.centroid_O);
+    face.u_O = face.normal_O.unitOrthogonal();
+    face.v_O = face.normal_O.cross(face.u_O).normalized();
+    face.loop_2d.clear();
+    for (const int i : loop) {
+      const Vector3 d = vertices_[i] - face.centroid_O;
+      face.loop_2d.emplace_back(face.u_O.dot(d), face.v_O.dot(d));
+    }
     face.convex_polygon = true;
     face.edges.clear();
     for (std::size_t i = 0; i < loop.size(); ++i) {

@@ -48,6 +48,11 @@ struct Face {
   Vector3 centroid_O = Vector3::Zero();  ///< area centroid of the polygon
   double area_m2 = 0.0;
   bool convex_polygon = true;  ///< the polygon itself is convex (needed for clipping)
+  /// In-plane axes with u_O x v_O = normal_O (u_O = normal_O.unitOrthogonal()), and the loop in
+  /// them about the centroid: loop_2d[i] = (u_O . (p - c), v_O . (p - c)) for p = loop[i]
+  /// (counter-clockwise). Contact polygons are clipped in these coordinates.
+  Vector3 u_O = Vector3::UnitX(), v_O = Vector3::UnitY();
+  std::vector<Eigen::Vector2d> loop_2d;
 };
 
 /// Tolerances used while building (scaled by the size of the shape, see Polyhedron::tolerance()).

@@ -63,6 +63,60 @@ TEST(ContactTypes, BoxFaceDownOnTableIsFaceFaceWithTheTableNormal) {
   EXPECT_EQ(r.constraints[0].e_W, Vector3::Zero());
 }
 
+// The contact polygon of a face/face contact is the overlap of the two faces, clipped in the
+// environment face's plane; its centroid is the contact point.
+TEST(ContactPolygon, ABlockOverhangingTheTableEdgeTouchesOverTheSupportedPartOnly) {
+  // Block x in [0.43, 0.53], table top x <= 0.5: overlap x in [0.43, 0.5], centroid x = 0.465.
+  World w = make_world({kTable}, test::object("mo", kBox, make({0.48, 0.2, 0.1}), false));
+  const StepResult& r = lower(w, {0, 0, -0.1});
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const Contact& c = r.contacts[0];
+  ASSERT_EQ(c.type, ContactType::face_face);
+  EXPECT_TRUE(c.p_W.isApprox(Vector3(0.465, 0.2, w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
+  ASSERT_EQ(c.patch_W.size, 4);
+  for (int i = 0; i < c.patch_W.size; ++i) {
+    const Vector3& q = c.patch_W.corners[static_cast<std::size_t>(i)];
+    EXPECT_TRUE(std::abs(q.x() - 0.43) < 1e-9 || std::abs(q.x() - 0.5) < 1e-9) << q.transpose();
+    EXPECT_NEAR(std::abs(q.y() - 0.2), 0.05, 1e-9) << q.transpose();
+  }
+}
+
+TEST(ContactPolygon, APlateOnAPostTouchesOverThePostsTopFace) {
+  // The post's 4 cm top face lies wholly under the 30 cm plate: the overlap is the post's face.
+  const Object post = test::object("post", Polyhedron::box({0.04, 0.04, 0.2}), make({0.2, 0, 0.1}));
+  World w = make_world({post}, test::object("mo", Polyhedron::box({0.3, 0.3, 0.02}), make({0.21, 0.01, 0.3}), false));
+  const StepResult& r = lower(w, {0, 0, -0.1});
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const Contact& c = r.contacts[0];
+  ASSERT_EQ(c.type, ContactType::face_face);
+  EXPECT_TRUE(c.p_W.isApprox(Vector3(0.2, 0, 0.2 + w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
+  ASSERT_EQ(c.patch_W.size, 4);
+  for (int i = 0; i < c.patch_W.size; ++i) {
+    const Vector3& q = c.patch_W.corners[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(std::abs(q.x() - 0.2), 0.02, 1e-9) << q.transpose();
+    EXPECT_NEAR(std::abs(q.y()), 0.02, 1e-9) << q.transpose();
+  }
+}
+
+TEST(ContactPolygon, ABlockTurnedFortyFiveDegreesOnAnEqualPostTouchesOverARegularOctagon) {
+  const Object post = test::object("post", Polyhedron::box({0.1, 0.1, 0.2}), make({0, 0, 0.1}));
+  World w = make_world({post}, test::object("mo", kBox, make({0, 0, 0.3}, {0, 0, kPi / 4}), false));
+  const StepResult& r = lower(w, {0, 0, -0.1});
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const Contact& c = r.contacts[0];
+  ASSERT_EQ(c.type, ContactType::face_face);
+  EXPECT_TRUE(c.p_W.isApprox(Vector3(0, 0, 0.2 + w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
+  ASSERT_EQ(c.patch_W.size, 8);
+  // Every corner lies on both squares' boundaries: |x| or |y| = 0.05 and |x'| or |y'| = 0.05
+  // in the block's frame turned by 45 degrees; all at radius 0.05 / cos(22.5 deg).
+  const double r_corner = 0.05 / std::cos(kPi / 8);
+  for (int i = 0; i < c.patch_W.size; ++i) {
+    const Vector3& q = c.patch_W.corners[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(std::hypot(q.x(), q.y()), r_corner, 1e-9) << q.transpose();
+    EXPECT_LE(std::max(std::abs(q.x()), std::abs(q.y())), 0.05 + 1e-9) << q.transpose();
+  }
+}
+
 TEST(ContactTypes, BoxCornerDownIsVertexFaceAtTheVertex) {
   const Pose X = make({0, 0, 0.2}, {kPi / 4, std::atan(1 / std::sqrt(2.0)), 0});
   World w = make_world({kTable}, test::object("mo", kBox, X, false));

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <random>
 
 namespace teleprog::world {
 namespace {
@@ -61,6 +62,32 @@ TEST(Polyhedron, TheHullOfRandomPointsIsClosedConvexAndContainsEveryPoint) {
               2);
     for (const auto& p : pts) {
       for (const auto& f : P.faces()) EXPECT_LE(f.normal_O.dot(p) - f.offset_m, 1e-9);
+    }
+  }
+}
+
+TEST(Polyhedron, EachFaceCarriesItsLoopInARightHandedInPlaneFrameAboutItsCentroid) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vector3> pts;
+  for (int i = 0; i < 60; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (const Polyhedron& P : {Polyhedron::box({0.1, 0.2, 0.3}), Polyhedron::convex_hull(pts)}) {
+    for (const Face& F : P.faces()) {
+      // Unit axes with u x v = n (1e-12: products of unit vectors).
+      EXPECT_NEAR(F.u_O.norm(), 1, 1e-12);
+      EXPECT_NEAR(F.v_O.norm(), 1, 1e-12);
+      EXPECT_LT((F.u_O.cross(F.v_O) - F.normal_O).norm(), 1e-12);
+      ASSERT_EQ(F.loop_2d.size(), F.loop.size());
+      double area2 = 0;
+      for (std::size_t i = 0; i < F.loop.size(); ++i) {
+        const Vector3 back = F.centroid_O + F.loop_2d[i].x() * F.u_O + F.loop_2d[i].y() * F.v_O;
+        EXPECT_LT((back - P.vertices()[F.loop[i]]).norm(), 1e-12) << "the vertex lies in the face's plane";
+        const auto& a = F.loop_2d[i];
+        const auto& b = F.loop_2d[(i + 1) % F.loop.size()];
+        area2 += a.x() * b.y() - a.y() * b.x();
+      }
+      // Counter-clockwise in (u, v): positive signed area equal to the face's.
+      EXPECT_NEAR(area2 / 2, F.area_m2, 1e-12);
     }
   }
 }
