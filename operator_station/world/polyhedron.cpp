@@ -519,6 +519,12 @@ void Polyhedron::finish(double tolerance_m) {
                                                                               : Convexity::concave;
     if (e.convexity == Convexity::concave) convex_ = false;
   }
+  neighbour_begin_.assign(1, 0);
+  neighbours_.clear();
+  for (int v = 0; v < nv; ++v) {
+    for (int e : vertex_edges_[v]) neighbours_.push_back(edges_[e].v0 == v ? edges_[e].v1 : edges_[e].v0);
+    neighbour_begin_.push_back(static_cast<int>(neighbours_.size()));
+  }
   vertex_convexity_.assign(nv, Convexity::convex);
   for (int v = 0; v < nv; ++v) {
     bool any_convex = false, any_concave = false;
@@ -639,10 +645,12 @@ int Polyhedron::support(const Vector3& dir) const {
 int Polyhedron::support_climb(const Vector3& dir, int start) const {
   int cur = (start >= 0 && start < static_cast<int>(vertices_.size())) ? start : 0;
   double value = vertices_[cur].dot(dir);
+  const int* nb = neighbours_.data();
   for (bool moved = true; moved;) {
     moved = false;
-    for (int e : vertex_edges_[cur]) {
-      const int other = edges_[e].v0 == cur ? edges_[e].v1 : edges_[e].v0;
+    const int end = neighbour_begin_[cur + 1];
+    for (int k = neighbour_begin_[cur]; k < end; ++k) {  // in vertex_edges_ order
+      const int other = nb[k];
       const double candidate = vertices_[other].dot(dir);
       if (candidate > value) {
         value = candidate;

@@ -141,6 +141,9 @@ class Polyhedron {
   std::vector<Face> faces_;
   std::vector<std::vector<int>> vertex_edges_;
   std::vector<std::vector<int>> vertex_faces_;
+  // Vertex adjacency in one flat array (support_climb's inner loop): the neighbours of v are
+  // neighbours_[neighbour_begin_[v] .. neighbour_begin_[v + 1]).
+  std::vector<int> neighbour_begin_, neighbours_;
   std::vector<Convexity> vertex_convexity_;
   bool convex_ = true;
   double volume_m3_ = 0.0;
