@@ -29,7 +29,9 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
 // iteration of a loop that makes only those FCL calls, the way a bare-FCL haptic loop would run
 // them (and in the same process, on the same shapes). The hot re-run of a step's queries right
 // after the step (which found the data in cache the step had just loaded) is reported too, as
-// bare_rerun_*: it is a lower bound, not what a loop doing only FCL calls sees.
+// bare_rerun_*: it is a lower bound, not what a loop doing only FCL calls sees. floor_*_p99_us:
+// the p99 of plain arithmetic of the step's (and the bare calls') median length, measured in the
+// same run (see noise_floor_p99).
 struct StepTimings {
   std::vector<double> step_us, bare_us, rerun_us;
   std::vector<World::PairPose> queries;   // every step's queries, in order
@@ -64,6 +66,31 @@ struct StepTimings {
     state.counters["ratio_p99"] = step_p99 / std::max(1e-3, bare_p99);
     state.counters["bare_rerun_median_us"] = percentile(rerun_us, 0.5);
     state.counters["bare_rerun_p99_us"] = percentile(rerun_us, 0.99);
+    state.counters["floor_step_p99_us"] = noise_floor_p99(step_med, step_us.size());
+    state.counters["floor_bare_p99_us"] = noise_floor_p99(bare_med, bare_us.size());
+  }
+
+  /// The machine's own tail for work of a given length: the p99 [us] of n repetitions of a
+  /// fixed arithmetic loop whose median takes median_us. On a shared machine, interruptions of
+  /// ~20 us hit a fixed share of every microsecond, so the p99 of a ~10 us task can be ~3x its
+  /// median whatever the task: a step's p99 at this floor is the machine's, not the step's.
+  static double noise_floor_p99(double median_us, std::size_t n) {
+    auto run = [](long iterations) {
+      volatile double x = 1.0;
+      const auto t0 = BenchClock::now();
+      for (long k = 0; k < iterations; ++k) x = x * 1.0000001 + 1e-9;
+      return micros(t0, BenchClock::now());
+    };
+    long iterations = 1000;  // calibrate: the median of 201 runs to median_us
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<double> t;
+      for (int k = 0; k < 201; ++k) t.push_back(run(iterations));
+      iterations = std::max(1L, static_cast<long>(static_cast<double>(iterations) * median_us /
+                                                   std::max(1e-3, percentile(t, 0.5))));
+    }
+    std::vector<double> t;
+    for (std::size_t k = 0; k < n; ++k) t.push_back(run(iterations));
+    return percentile(t, 0.99);
   }
 
  private:
