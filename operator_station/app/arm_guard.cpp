@@ -31,17 +31,38 @@ ArmGuard::ArmGuard(const world::Scene& scene, const robot::RobotModel& model, co
   if (!options.held.empty()) slave_.attach(options.held);
   std::vector<world::NamePair> unwanted = slave_.self_collision_pairs();
   const std::string palm_name = guard_params(options).name_prefix + ".palm";
+  auto monitored = [&](const std::string& body_name, int link) { return link >= 0 || body_name == palm_name; };
   for (const auto& body : slave_.robot_bodies()) {
-    const bool palm = body.name == palm_name;
-    if (body.link < 0 && !palm) continue;  // the fingers: the session's tool box carries them
+    // The fingers are left to the session's tool box, which encloses them; the palm is not in
+    // it, so the palm must keep clear of everything but what the fingers hold.
+    if (!monitored(body.name, body.link)) continue;
     for (const auto& o : scene.objects) {
       if (contains(options.ignored, o.name)) continue;
-      if (palm && (!o.fixed || o.name == options.held)) continue;
+      if (body.name == palm_name && o.name == options.held) continue;
       unwanted.emplace_back(body.name, o.name);
     }
   }
   slave_.set_monitoring({}, unwanted);
-  slave_.evaluate();
+  // A start inside an envelope would never be refused (a World step cannot stop a pair that
+  // starts overlapped): reject it, naming the pair.
+  if (slave_.evaluate().penetration) {
+    std::string pair = "an arm body and a scene object";
+    const double envelope_m = slave_.world().params().unwanted_epsilon_m;
+    for (const auto& c : slave_.clearances()) {
+      int link = -1;
+      for (const auto& b : slave_.robot_bodies()) {
+        if (b.name == c.robot_body) link = b.link;
+      }
+      if (!monitored(c.robot_body, link) || contains(options.ignored, c.object)) continue;
+      if (c.robot_body == palm_name && c.object == options.held) continue;
+      if (c.overlapping || c.distance_m < envelope_m) {
+        pair = c.robot_body + " and '" + c.object + "'";
+        break;
+      }
+    }
+    throw std::invalid_argument("ArmGuard: " + pair + " are closer than the unwanted-collision envelope (" +
+                                std::to_string(envelope_m) + " m) at the start configuration");
+  }
 }
 
 master::GuardVerdict ArmGuard::follow(const geometry::Pose& X_WE) {
@@ -60,7 +81,9 @@ master::GuardVerdict ArmGuard::follow(const geometry::Pose& X_WE) {
 
 std::optional<robot::Joints> ArmGuard::configuration_for(const robot::RobotModel& model, const geometry::Pose& X_WE,
                                                          const std::optional<robot::Joints>& near) {
-  const robot::IkResult r = robot::inverse_kinematics(model, model.X_WB.inverse() * X_WE);
+  robot::IkOptions o;
+  o.reference = near;  // joints 4 and 6 span more than 2 pi: unwrap next to `near`, not to (-pi, pi]
+  const robot::IkResult r = robot::inverse_kinematics(model, model.X_WB.inverse() * X_WE, o);
   if (near) {
     if (const robot::IkSolution* s = r.find(robot::branch_of(model, *near)); s != nullptr && s->within_limits) {
       return s->q;

@@ -10,10 +10,10 @@
 //
 // The guard's World holds the scene, the arm and the gripper; every one of its pairs is
 // unwanted: links 0-6 against every monitored scene object (the held object included, which rides
-// on E), the palm against the fixed scene objects, and the slave's self-collision pairs. The
-// fingers are not monitored here: the session's tool box, which encloses them, carries their
-// contacts in the session's World. Objects named in `ignored` (an object being pushed, whose pose
-// the guard's scene does not follow) are not monitored.
+// on E), the palm against every monitored scene object but the held one, and the slave's
+// self-collision pairs. The fingers are not monitored here: the session's tool box, which encloses
+// them, carries their contacts in the session's World. Objects named in `ignored` (an object being
+// pushed, whose pose the guard's scene does not follow) are not monitored.
 //
 // E is the flange (DH frame 6), as in the live session. A plain step object: no clock or I/O.
 
@@ -37,7 +37,8 @@ class ArmGuard final : public master::MotionGuard {
  public:
   /// The arm at configuration q in `scene` (the session's model without its tool).
   /// @throws std::invalid_argument when q is outside the joint limits or in self-collision
-  /// (naming the joint or both links), a name in options is unknown, or the held object is fixed.
+  /// (naming the joint or both links), a monitored pair starts inside the unwanted-collision
+  /// envelope (naming it), a name in options is unknown, or the held object is fixed.
   ArmGuard(const world::Scene& scene, const robot::RobotModel& model, const robot::Joints& q,
            const ArmGuardOptions& options);
 
@@ -47,7 +48,8 @@ class ArmGuard final : public master::MotionGuard {
   const slave::VirtualSlave& slave() const { return slave_; }
 
   /// The configuration for the flange at X_WE: the one on the branch of `near` (when given and
-  /// within limits), else the first branch of robot::kStartBranchOrder within the limits.
+  /// within limits), else the first branch of robot::kStartBranchOrder within the limits; joints
+  /// unwrapped next to `near` when given.
   static std::optional<robot::Joints> configuration_for(const robot::RobotModel& model, const geometry::Pose& X_WE,
                                                         const std::optional<robot::Joints>& near);
 

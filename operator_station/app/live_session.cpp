@@ -141,6 +141,7 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
       loop_params_(loop_params_for(scenario, config_.loop_rate_hz)),
       model_(scenario.robot.model),
       q_start_(start_configuration(scenario)),
+      q_arm_(q_start_),
       op_(plan_of(scenario), loop_params_),
       gen_(config_.generator),
       supervisor_(config_.supervisor) {
@@ -224,7 +225,8 @@ void LiveSession::rebuild_arm(bool at_start) {
   const Pose X_WE = world_->X_WE();
   // Where it is when its flange is at E (every rebuild but a rollback), else the configuration
   // for E on its branch.
-  const robot::Joints q_near = arm_ ? arm_->q() : q_start_;
+  if (arm_) q_arm_ = arm_->q();
+  const robot::Joints q_near = q_arm_;  // the arm's last configuration (the start's at first)
   std::optional<robot::Joints> q;
   if ((model_.X_WB * robot::flange_pose(model_, q_near)).isApprox(X_WE, 1e-12)) {
     q = q_near;
@@ -347,6 +349,7 @@ void LiveSession::trace_contacts(double t_s, const world::StepResult& w) {
            fmt::format(" n ({:.2f}, {:.2f}, {:.2f})", c.n_W.x(), c.n_W.y(), c.n_W.z());
   }
   if (w.status == world::StepStatus::refused_unwanted_collision) now += " refused(" + w.blocking_1 + "/" + w.blocking_2 + ")";
+  if (w.status == world::StepStatus::refused_kinematics) now += " refused(arm kinematics)";
   if (now == traced_contacts_) return;
   traced_contacts_ = now;
   const Vector3 p = world_->X_WE().translation();

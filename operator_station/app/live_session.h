@@ -169,6 +169,7 @@ class LiveSession {
   master::LoopParams loop_params_;
   robot::RobotModel model_;
   robot::Joints q_start_;  // the arm at the session's start
+  robot::Joints q_arm_;    // the arm's last configuration while it followed E
   std::unique_ptr<world::World> world_;
   std::unique_ptr<ArmGuard> arm_;
   std::unique_ptr<master::KinestheticLoop> loop_;

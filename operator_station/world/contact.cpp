@@ -131,14 +131,17 @@ void patch_of(const Vector2* poly, int n, const FacePlane& P, ContactPatch* patc
 }
 
 // Sutherland-Hodgman step: the part of convex polygon `in` (n points) on the inner (left) side of
-// the line through a along ab, into `out`; returns its size (at most n + 1).
-int clip_by_edge(const Vector2* in, int n, const Vector2& a, const Vector2& ab, Vector2* out) {
+// the line through a along ab, into `out` (room for `capacity` points); returns its size (at most
+// n + 1 in exact arithmetic; rounding at nearly coincident corners can add more), or -1 when it
+// would not fit.
+int clip_by_edge(const Vector2* in, int n, const Vector2& a, const Vector2& ab, Vector2* out, int capacity) {
   int m = 0;
   double sp = cross_2d(ab, in[0] - a);
   for (int k = 0; k < n; ++k) {  // edge p -> q (no modulo: it costs a division)
     const Vector2& p = in[k];
     const Vector2& q = in[k + 1 < n ? k + 1 : 0];
     const double sq = cross_2d(ab, q - a);
+    if (m + 2 > capacity) return -1;
     if (sp >= 0) out[m++] = p;
     if ((sp >= 0) != (sq >= 0)) out[m++] = p + (q - p) * (sp / (sp - sq));
     sp = sq;
@@ -160,15 +163,16 @@ bool inside(const Vector2* poly, int n, const Vector2* clip, int clip_n) {
 
 // Centroid and polygon of the overlap of two convex faces given in plane P (the environment face's
 // plane, `clip` counter-clockwise about P.n). `poly` holds the subject (n points) on entry; `poly`
-// and `scratch` hold n + clip_n points each.
-bool overlap_centroid(Vector2* poly, int n, Vector2* scratch, const Vector2* clip, int clip_n,
+// and `scratch` have room for `capacity` points each. False when the overlap is degenerate (or
+// rounding made it too large for the buffers): the caller keeps the face centroid.
+bool overlap_centroid(Vector2* poly, int n, Vector2* scratch, int capacity, const Vector2* clip, int clip_n,
                       const FacePlane& P, Vector3& centroid, ContactPatch* patch) {
   // A subject inside the clip polygon (a small face resting on a larger one, the usual case) is
   // its own overlap: clipping would copy it through every pass unchanged.
   if (!inside(poly, n, clip, clip_n)) {
     for (int i = 0; i < clip_n && n > 0; ++i) {
       const Vector2& a = clip[i];
-      n = clip_by_edge(poly, n, a, clip[i + 1 < clip_n ? i + 1 : 0] - a, scratch);
+      n = clip_by_edge(poly, n, a, clip[i + 1 < clip_n ? i + 1 : 0] - a, scratch, capacity);
       std::swap(poly, scratch);
     }
   }
@@ -386,19 +390,21 @@ Contact make_contact(const Polyhedron& M, const Pose& X_WM, const Feature& f1, c
       // across calls (no allocation once they have grown).
       const FacePlane plane(B, X_WO);
       const int ns = static_cast<int>(A.loop.size()), nc = static_cast<int>(B.loop.size());
+      // Room for twice the exact bound (ns + nc) in each of the two buffers.
+      const int capacity = 2 * (ns + nc);
       constexpr int kSmall = 16;
-      std::array<Vector2, 2 * kSmall> small;
+      std::array<Vector2, 2 * 2 * kSmall> small;
       thread_local std::vector<Vector2> large;
       Vector2* buf = small.data();
       if (ns + nc > kSmall) {
-        large.resize(2 * static_cast<std::size_t>(ns + nc));
+        large.resize(2 * static_cast<std::size_t>(capacity));
         buf = large.data();
       }
       Vector2* subject = buf;
-      Vector2* scratch = buf + (ns + nc);
+      Vector2* scratch = buf + capacity;
       for (int i = 0; i < ns; ++i) subject[i] = plane.to_2d(X_WM * M.vertices()[A.loop[i]]);
       Vector3 centroid;
-      if (overlap_centroid(subject, ns, scratch, B.loop_2d.data(), nc, plane, centroid, &c.patch_W)) {
+      if (overlap_centroid(subject, ns, scratch, capacity, B.loop_2d.data(), nc, plane, centroid, &c.patch_W)) {
         c.p_W = centroid + n2 * n2.dot(c.c1_W - centroid);
         // The polygon on MO's face, like the contact point (it was clipped on the environment's).
         for (int i = 0; i < c.patch_W.size; ++i) {

@@ -458,6 +458,7 @@ void Polyhedron::finish(double tolerance_m) {
   tolerance_m_ = tolerance_m;
   const int nv = static_cast<int>(vertices_.size());
   std::unordered_map<std::uint64_t, int> edge_of;  // undirected (min,max) -> edge
+  edges_.clear();  // rebuilt from the faces (transformed() calls finish on a finished copy)
   vertex_edges_.assign(nv, {});
   vertex_faces_.assign(nv, {});
   for (std::size_t f = 0; f < faces_.size(); ++f) {

@@ -99,6 +99,60 @@ TEST(ArmGuard, ThePalmDrivenOntoTheTableIsRefusedNamingPalmAndTableButTheFingers
   EXPECT_LT(z, 0.07 + 0.15125) << "the fingers were already in the table";
 }
 
+TEST(ArmGuard, ThePalmDrivenOntoAMovableBlockIsRefusedToo) {
+  // The session's tool box holds the fingers only: the palm must keep clear of movable objects
+  // as well (but not of the one the fingers hold). A 5 cm block on the table, the gripper open
+  // over it (fingers 6 cm apart, the block between them), lowered until the palm meets it.
+  world::Scene scene = table_scene();
+  scene.objects.push_back(box("block", {0.05, 0.03, 0.05}, {0.65, -0.15, 0.095}, false));
+  ArmGuard g = guard_at(scene, down(0.65, -0.15, 0.30));
+  master::GuardVerdict v;
+  double z = 0.30;
+  while (z > 0.1 && v.accepted) {
+    z -= 0.002;
+    v = g.follow(down(0.65, -0.15, z));
+  }
+  ASSERT_FALSE(v.accepted);
+  EXPECT_EQ(v.object_1, "puma.palm");
+  EXPECT_EQ(v.object_2, "block") << v.message;
+  EXPECT_NEAR(z, 0.12 + 0.08125, 0.003) << "the block's top at z = 0.12, the palm 81.25 mm below the flange";
+  // Held, the same block does not stop the palm.
+  ArmGuardOptions o;
+  o.held = "block";
+  ArmGuard holding = guard_at(scene, down(0.65, -0.15, 0.30), o);
+  for (double zz = 0.30; zz > z - 0.01; zz -= 0.002) ASSERT_TRUE(holding.follow(down(0.65, -0.15, zz)).accepted) << zz;
+}
+
+TEST(ArmGuard, AStartInsideAnEnvelopeThrowsNamingThePair) {
+  // The flange 6 cm above the table top: the palm (81.25 mm below the flange) is in the table.
+  const Pose X_WE = down(0.65, -0.15, 0.07 + 0.06);
+  const auto q = ArmGuard::configuration_for(puma(), X_WE, std::nullopt);
+  ASSERT_TRUE(q.has_value());
+  try {
+    ArmGuard g(table_scene(), puma(), *q, {});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("puma.palm and 'table'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ArmGuard, ConfigurationForUnwrapsTheWristNextToTheNearConfiguration) {
+  // Joint 6 turned past pi (its limits are +-4.64 rad): the configuration for the same flange
+  // pose keeps it there instead of wrapping it to (-pi, pi].
+  const robot::RobotModel m = puma();
+  const auto q0 = ArmGuard::configuration_for(m, down(0.65, -0.15, 0.30), std::nullopt);
+  ASSERT_TRUE(q0.has_value());
+  robot::Joints near = *q0;
+  near(5) += 2.5;  // the flange turned about its axis
+  const Pose X_WE = m.X_WB * robot::flange_pose(m, near);
+  near(5) -= 2 * 3.14159265358979323846;  // the same pose, joint 6 on the far side of -pi
+  ASSERT_GT(near(5), -4.64) << "still within joint 6's limits";
+  ASSERT_LT(near(5), -3.14159265358979323846);
+  const auto q = ArmGuard::configuration_for(m, X_WE, near);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR((*q - near).norm(), 0.0, 1e-9);
+}
+
 TEST(ArmGuard, AHeldBarCarriedIntoThePedestalIsRefusedNamingLinkZeroAndTheBar) {
   // A 0.7 m bar across the fingers along x_W, its centre at the finger pads (0.11625 m below
   // the flange); carried towards the robot, its near end (0.35 m from the flange axis) meets
@@ -127,7 +181,8 @@ TEST(ArmGuard, AnIgnoredObjectIsNotMonitored) {
   // A post in the wrist's way: refused when monitored, passed when ignored (an object being
   // pushed, whose pose the guard's scene does not follow).
   world::Scene scene;
-  scene.objects.push_back(box("post", {0.06, 0.06, 0.6}, {0.68, -0.15, 0.3}, false));
+  // Its top (z = 0.30) is below the wrist (the flange at 0.35) and above the palm (0.27).
+  scene.objects.push_back(box("post", {0.06, 0.06, 0.3}, {0.68, -0.15, 0.15}, false));
   const double y = -0.15, z = 0.35;  // flange down at this height: reachable for 0.66 <= x <= 0.8
   ArmGuard watched = guard_at(scene, down(0.80, y, z));
   master::GuardVerdict v;

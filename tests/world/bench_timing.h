@@ -17,6 +17,7 @@ namespace teleprog::world::test {
 using BenchClock = std::chrono::steady_clock;
 
 inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
@@ -30,8 +31,8 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
 // them (and in the same process, on the same shapes). The hot re-run of a step's queries right
 // after the step (which found the data in cache the step had just loaded) is reported too, as
 // bare_rerun_*: it is a lower bound, not what a loop doing only FCL calls sees. floor_*_p99_us:
-// the p99 of plain arithmetic of the step's (and the bare calls') median length, measured in the
-// same run (see noise_floor_p99).
+// the p99 of plain arithmetic as long as the step's (and the bare calls') 75th percentile,
+// measured in the same run but not interleaved with it (see noise_floor_p99).
 struct StepTimings {
   std::vector<double> step_us, bare_us, rerun_us;
   std::vector<World::PairPose> queries;   // every step's queries, in order
@@ -42,6 +43,13 @@ struct StepTimings {
   void add(benchmark::State& state, double step_us_measured, const DistanceEngine& engine,
            const std::vector<World::PairPose>& step_queries) {
     state.SetIterationTime(step_us_measured * 1e-6);
+    if (step_us.empty()) {  // no reallocation of the recorded queries between steps
+      const auto n = static_cast<std::size_t>(state.max_iterations);
+      step_us.reserve(n);
+      rerun_us.reserve(n);
+      query_begin.reserve(n);
+      queries.reserve(4 * n);
+    }
     step_us.push_back(step_us_measured);
     query_begin.push_back(queries.size());
     queries.insert(queries.end(), step_queries.begin(), step_queries.end());
@@ -66,12 +74,15 @@ struct StepTimings {
     state.counters["ratio_p99"] = step_p99 / std::max(1e-3, bare_p99);
     state.counters["bare_rerun_median_us"] = percentile(rerun_us, 0.5);
     state.counters["bare_rerun_p99_us"] = percentile(rerun_us, 0.99);
-    state.counters["floor_step_p99_us"] = noise_floor_p99(step_med, step_us.size());
-    state.counters["floor_bare_p99_us"] = noise_floor_p99(bare_med, bare_us.size());
+    // At the 75th percentile length: the typical length of the slower half of the steps (steps
+    // that stop at a contact take longer than those that do not).
+    state.counters["floor_step_p99_us"] = noise_floor_p99(percentile(step_us, 0.75), step_us.size());
+    state.counters["floor_bare_p99_us"] = noise_floor_p99(percentile(bare_us, 0.75), bare_us.size());
   }
 
   /// The machine's own tail for work of a given length: the p99 [us] of n repetitions of a
-  /// fixed arithmetic loop whose median takes median_us. On a shared machine, interruptions of
+  /// fixed arithmetic loop whose median takes median_us (0 when n is 0). It models
+  /// interruptions only, not cache or memory interference. On a shared machine, interruptions of
   /// ~20 us hit a fixed share of every microsecond, so the p99 of a ~10 us task can be ~3x its
   /// median whatever the task: a step's p99 at this floor is the machine's, not the step's.
   static double noise_floor_p99(double median_us, std::size_t n) {
@@ -90,7 +101,7 @@ struct StepTimings {
     }
     std::vector<double> t;
     for (std::size_t k = 0; k < n; ++k) t.push_back(run(iterations));
-    return percentile(t, 0.99);
+    return percentile(t, 0.99);  // 0 for n = 0
   }
 
  private:

@@ -92,6 +92,14 @@ TEST(Polyhedron, EachFaceCarriesItsLoopInARightHandedInPlaneFrameAboutItsCentroi
   }
 }
 
+TEST(Polyhedron, ATransformedBoxKeepsItsTwelveEdges) {
+  const Polyhedron P = Polyhedron::box({0.1, 0.2, 0.3}).transformed(test::make({0.5, -0.2, 0.1}, {0.3, 0.2, 0.1}));
+  EXPECT_EQ(P.vertices().size(), 8u);
+  EXPECT_EQ(P.edges().size(), 12u);
+  EXPECT_EQ(P.faces().size(), 6u);
+  for (int v = 0; v < 8; ++v) EXPECT_EQ(P.vertex_edges(v).size(), 3u);
+}
+
 TEST(Polyhedron, HullTrianglesOnOneFaceAreMergedIntoOnePolygon) {
   std::vector<Vector3> pts;
   for (int i = 0; i < 8; ++i) pts.emplace_back((i & 1) ? 1 : 0, (i & 2) ? 1 : 0, (i & 4) ? 1 : 0);
