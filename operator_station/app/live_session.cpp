@@ -357,19 +357,10 @@ void LiveSession::trace_contacts(double t_s, const world::StepResult& w) {
              p.y(), p.z(), now.empty() ? " none" : now);
 }
 
-void LiveSession::cycle(double t_s) {
-  // Sensed poses are applied where they cannot break a contact of the virtual tool.
-  if (!pending_updates_.empty() && loop_->last_world().contacts.empty()) rebuild_world(world_->X_WE());
-
-  const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
-  held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
-  apply_events(out);
-  const master::LoopStep ls = loop_->step(out.sample);  // a copy: begin/end_push rebuild the loop
-  if (ls.push_attach_failed && pushed_.empty()) begin_push();
-  if (!pushed_.empty() && world_->held().empty()) end_push();
+void LiveSession::note_refusal(double t_s, const master::LoopStep& ls) {
   const world::StepResult& w = loop_->last_world();
-  const bool collision = w.status == world::StepStatus::refused_unwanted_collision;
-  const bool kinematics = w.status == world::StepStatus::refused_kinematics;
+  const bool collision = ls.world_status == world::StepStatus::refused_unwanted_collision;
+  const bool kinematics = ls.world_status == world::StepStatus::refused_kinematics;
   if ((collision || kinematics) && !refusing_) {
     collision ? ++unwanted_collisions_ : ++arm_refusals_;
     refusal_ = !ls.guard.accepted ? ls.guard.message
@@ -378,6 +369,20 @@ void LiveSession::cycle(double t_s) {
   }
   refusing_ = collision || kinematics;
   if (!refusing_) refusal_.clear();
+}
+
+void LiveSession::cycle(double t_s) {
+  // Sensed poses are applied where they cannot break a contact of the virtual tool.
+  if (!pending_updates_.empty() && loop_->last_world().contacts.empty()) rebuild_world(world_->X_WE());
+
+  const scripted::OperatorOutput& out = op_.step(*world_, loop_->last_world(), loop_->modes().mode());
+  held_at_step_.emplace(op_.current_step(), std::make_pair(held_, X_EO_held_));  // before its events
+  apply_events(out);
+  const master::LoopStep ls = loop_->step(out.sample);  // a copy: begin/end_push rebuild the loop
+  note_refusal(t_s, ls);  // before a push rebuilds the loop (its world step is this cycle's)
+  if (ls.push_attach_failed && pushed_.empty()) begin_push();
+  if (!pushed_.empty() && world_->held().empty()) end_push();
+  const world::StepResult& w = loop_->last_world();
   max_penetration_m_ = std::max(max_penetration_m_, -w.min_distance_m);
   trace_contacts(t_s, w);
 

@@ -126,6 +126,9 @@ class LiveSession {
  private:
   enum class State { kRunning, kAwaitingEnvironment, kFinished };
   void cycle(double t_s);
+  /// Counts and logs the start of an episode of refused motions (once per episode, under the
+  /// cause of its first cycle).
+  void note_refusal(double t_s, const master::LoopStep& ls);
   /// Debug log of each change of the virtual contacts (or of a refusal).
   void trace_contacts(double t_s, const world::StepResult& w);
   /// Pushing in a live session: the World is rebuilt with the pushed object attached to E (the
