@@ -46,6 +46,17 @@ ArmGuard guard_at(const world::Scene& scene, const Pose& X_WE, const ArmGuardOpt
   return ArmGuard(scene, puma(), q.value_or(robot::Joints::Zero()), o);
 }
 
+// Lowers the flange (pointing down at x, y) from z in 2 mm steps until the guard refuses or
+// z_min is passed; returns the verdict and leaves z at the refused height.
+master::GuardVerdict lower_until_refused(ArmGuard& g, double x, double y, double& z, double z_min) {
+  master::GuardVerdict v;
+  while (z > z_min && v.accepted) {
+    z -= 0.002;
+    v = g.follow(down(x, y, z));
+  }
+  return v;
+}
+
 TEST(ArmGuard, FollowsAReachableMotionWithJointsThatReproduceTheFlangePose) {
   ArmGuard g = guard_at(table_scene(), down(0.65, -0.15, 0.30));
   for (int k = 1; k <= 20; ++k) {
@@ -85,12 +96,8 @@ TEST(ArmGuard, ThePalmDrivenOntoTheTableIsRefusedNamingPalmAndTableButTheFingers
   // 0.30 m puts the fingers into the table top (z = 0.07) first. The guard does not check them
   // (the session's tool box carries their contacts) and refuses once the palm would touch.
   ArmGuard g = guard_at(table_scene(), down(0.65, -0.15, 0.30));
-  master::GuardVerdict v;
   double z = 0.30;
-  while (z > 0.0 && v.accepted) {
-    z -= 0.002;
-    v = g.follow(down(0.65, -0.15, z));
-  }
+  const master::GuardVerdict v = lower_until_refused(g, 0.65, -0.15, z, 0.0);
   ASSERT_FALSE(v.accepted);
   EXPECT_TRUE(v.collision);
   EXPECT_EQ(v.object_1, "puma.palm");
@@ -106,12 +113,8 @@ TEST(ArmGuard, ThePalmDrivenOntoAMovableBlockIsRefusedToo) {
   world::Scene scene = table_scene();
   scene.objects.push_back(box("block", {0.05, 0.03, 0.05}, {0.65, -0.15, 0.095}, false));
   ArmGuard g = guard_at(scene, down(0.65, -0.15, 0.30));
-  master::GuardVerdict v;
   double z = 0.30;
-  while (z > 0.1 && v.accepted) {
-    z -= 0.002;
-    v = g.follow(down(0.65, -0.15, z));
-  }
+  const master::GuardVerdict v = lower_until_refused(g, 0.65, -0.15, z, 0.1);
   ASSERT_FALSE(v.accepted);
   EXPECT_EQ(v.object_1, "puma.palm");
   EXPECT_EQ(v.object_2, "block") << v.message;

@@ -65,12 +65,19 @@ TEST(ContactTypes, BoxFaceDownOnTableIsFaceFaceWithTheTableNormal) {
 
 // The contact polygon of a face/face contact is the overlap of the two faces, clipped in the
 // environment face's plane; its centroid is the contact point.
+
+// MO lowered 0.1 m onto the environment: the one contact it stops at (a default Contact, after a
+// failed expectation, when there is not exactly one).
+Contact lowered_onto_a_face(World& w) {
+  const StepResult& r = lower(w, {0, 0, -0.1});
+  EXPECT_EQ(r.contacts.size(), 1u);
+  return r.contacts.size() == 1u ? r.contacts[0] : Contact{};
+}
+
 TEST(ContactPolygon, ABlockOverhangingTheTableEdgeTouchesOverTheSupportedPartOnly) {
   // Block x in [0.43, 0.53], table top x <= 0.5: overlap x in [0.43, 0.5], centroid x = 0.465.
   World w = make_world({kTable}, test::object("mo", kBox, make({0.48, 0.2, 0.1}), false));
-  const StepResult& r = lower(w, {0, 0, -0.1});
-  ASSERT_EQ(r.contacts.size(), 1u);
-  const Contact& c = r.contacts[0];
+  const Contact c = lowered_onto_a_face(w);
   ASSERT_EQ(c.type, ContactType::face_face);
   EXPECT_TRUE(c.p_W.isApprox(Vector3(0.465, 0.2, w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
   ASSERT_EQ(c.patch_W.size, 4);
@@ -85,9 +92,7 @@ TEST(ContactPolygon, APlateOnAPostTouchesOverThePostsTopFace) {
   // The post's 4 cm top face lies wholly under the 30 cm plate: the overlap is the post's face.
   const Object post = test::object("post", Polyhedron::box({0.04, 0.04, 0.2}), make({0.2, 0, 0.1}));
   World w = make_world({post}, test::object("mo", Polyhedron::box({0.3, 0.3, 0.02}), make({0.21, 0.01, 0.3}), false));
-  const StepResult& r = lower(w, {0, 0, -0.1});
-  ASSERT_EQ(r.contacts.size(), 1u);
-  const Contact& c = r.contacts[0];
+  const Contact c = lowered_onto_a_face(w);
   ASSERT_EQ(c.type, ContactType::face_face);
   EXPECT_TRUE(c.p_W.isApprox(Vector3(0.2, 0, 0.2 + w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
   ASSERT_EQ(c.patch_W.size, 4);
@@ -101,9 +106,7 @@ TEST(ContactPolygon, APlateOnAPostTouchesOverThePostsTopFace) {
 TEST(ContactPolygon, ABlockTurnedFortyFiveDegreesOnAnEqualPostTouchesOverARegularOctagon) {
   const Object post = test::object("post", Polyhedron::box({0.1, 0.1, 0.2}), make({0, 0, 0.1}));
   World w = make_world({post}, test::object("mo", kBox, make({0, 0, 0.3}, {0, 0, kPi / 4}), false));
-  const StepResult& r = lower(w, {0, 0, -0.1});
-  ASSERT_EQ(r.contacts.size(), 1u);
-  const Contact& c = r.contacts[0];
+  const Contact c = lowered_onto_a_face(w);
   ASSERT_EQ(c.type, ContactType::face_face);
   EXPECT_TRUE(c.p_W.isApprox(Vector3(0, 0, 0.2 + w.params().epsilon_m), 1e-9)) << c.p_W.transpose();
   ASSERT_EQ(c.patch_W.size, 8);
