@@ -350,14 +350,25 @@ SingularityMeasure singularity_measure(const RobotModel& model, const Joints& q,
   return measure;
 }
 
-Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W) {
-  const geometry::Pose X_W6 =
-      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
-  const IkResult r = inverse_kinematics(model, model.X_WB.inverse() * X_W6);
+std::optional<Joints> configuration_within_limits(const RobotModel& model, const geometry::Pose& X_W6,
+                                                  const std::optional<Joints>& near) {
+  IkOptions o;
+  o.reference = near;
+  const IkResult r = inverse_kinematics(model, model.X_WB.inverse() * X_W6, o);
+  if (near) {
+    if (const IkSolution* s = r.find(branch_of(model, *near)); s != nullptr && s->within_limits) return s->q;
+  }
   for (const char* branch : kStartBranchOrder) {
     const IkSolution* s = r.find(branch);
     if (s != nullptr && s->within_limits) return s->q;
   }
+  return std::nullopt;
+}
+
+Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W) {
+  const geometry::Pose X_W6 =
+      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
+  if (const auto q = configuration_within_limits(model, X_W6)) return *q;
   throw std::invalid_argument("no joint configuration within limits puts the flange down at " +
                               geometry::to_string(X_W6));
 }

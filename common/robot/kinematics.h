@@ -109,6 +109,13 @@ IkResult inverse_kinematics_tool(const RobotModel& model, const geometry::Pose& 
 /// The branch order of the default start configurations: right arm, elbow down first.
 inline constexpr const char* kStartBranchOrder[] = {"rdn", "run", "lun", "ldn", "ruf", "luf", "rdf", "ldf"};
 
+/// The configuration within the joint limits for the flange at X_W6 (world frame, via model.X_WB):
+/// the one on the branch of `near` when given and within the limits, else the first branch of
+/// kStartBranchOrder within them; joints unwrapped next to `near` when given (joints 4 and 6 span
+/// more than 2 pi). Nothing when no branch reaches it within the limits.
+std::optional<Joints> configuration_within_limits(const RobotModel& model, const geometry::Pose& X_W6,
+                                                  const std::optional<Joints>& near = std::nullopt);
+
 /// The flange-down joint configuration (R_W6 = diag(1, -1, -1)) with the flange origin at p_W (world
 /// frame, via model.X_WB): the first branch of kStartBranchOrder within the joint limits. The
 /// workcell's and the station's default start.

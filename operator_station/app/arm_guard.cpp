@@ -79,21 +79,4 @@ master::GuardVerdict ArmGuard::follow(const geometry::Pose& X_WE) {
   return v;
 }
 
-std::optional<robot::Joints> ArmGuard::configuration_for(const robot::RobotModel& model, const geometry::Pose& X_WE,
-                                                         const std::optional<robot::Joints>& near) {
-  robot::IkOptions o;
-  o.reference = near;  // joints 4 and 6 span more than 2 pi: unwrap next to `near`, not to (-pi, pi]
-  const robot::IkResult r = robot::inverse_kinematics(model, model.X_WB.inverse() * X_WE, o);
-  if (near) {
-    if (const robot::IkSolution* s = r.find(robot::branch_of(model, *near)); s != nullptr && s->within_limits) {
-      return s->q;
-    }
-  }
-  for (const char* branch : robot::kStartBranchOrder) {
-    const robot::IkSolution* s = r.find(branch);
-    if (s != nullptr && s->within_limits) return s->q;
-  }
-  return std::nullopt;
-}
-
 }  // namespace teleprog::station

@@ -47,12 +47,6 @@ class ArmGuard final : public master::MotionGuard {
   const robot::Joints& q() const { return slave_.q(); }
   const slave::VirtualSlave& slave() const { return slave_; }
 
-  /// The configuration for the flange at X_WE: the one on the branch of `near` (when given and
-  /// within limits), else the first branch of robot::kStartBranchOrder within the limits; joints
-  /// unwrapped next to `near` when given.
-  static std::optional<robot::Joints> configuration_for(const robot::RobotModel& model, const geometry::Pose& X_WE,
-                                                        const std::optional<robot::Joints>& near);
-
  private:
   slave::VirtualSlave slave_;
 };

@@ -231,7 +231,7 @@ void LiveSession::rebuild_arm(bool at_start) {
   if ((model_.X_WB * robot::flange_pose(model_, q_near)).isApprox(X_WE, 1e-12)) {
     q = q_near;
   } else {
-    q = ArmGuard::configuration_for(model_, X_WE, q_near);
+    q = robot::configuration_within_limits(model_, X_WE, q_near);
   }
   arm_.reset();
   world::Scene scene = scene_;

@@ -59,7 +59,7 @@ const LoopStep& KinestheticLoop::step(const HandleSample& sample) {
     for (std::size_t k = 1; k < world_.frame_count(); ++k) X_WF_before_.push_back(world_.frame_pose(static_cast<int>(k)));
   }
   last_ = &world_.step(f.filtered);
-  if (guard_ != nullptr) last_ = &guarded(X_WE_before, X_WF_before_);
+  if (guard_ != nullptr) last_ = &guarded(X_WE_before);
   constraints_ = last_->constraints;
   modes_.update_contacts(constraints_);
   out_.achieved_E = geometry::from_pose(X_WE_before.inverse() * last_->X_WE);
@@ -80,16 +80,17 @@ const LoopStep& KinestheticLoop::step(const HandleSample& sample) {
   return out_;
 }
 
-const world::StepResult& KinestheticLoop::guarded(const Pose& X_WE_before, const std::vector<Pose>& X_WF_before) {
+const world::StepResult& KinestheticLoop::guarded(const Pose& X_WE_before) {
   const world::StepResult& r = *last_;
-  if (r.status == world::StepStatus::refused_unwanted_collision || r.status == world::StepStatus::invalid_command) {
-    return r;  // nothing moved
+  if (r.status == world::StepStatus::refused_unwanted_collision || r.status == world::StepStatus::invalid_command ||
+      r.X_WE.matrix() == X_WE_before.matrix()) {
+    return r;  // nothing moved: nothing for the arm to follow (a frozen or idle cycle)
   }
   out_.guard = guard_->follow(r.X_WE);
   if (out_.guard.accepted) return r;
   // The arm cannot follow: the world goes back to where the step started (a teleport of the
   // motion just checked, so no collision check is needed) and the cycle reports a refusal.
-  refused_ = world_.relocate(X_WE_before, X_WF_before);
+  refused_ = world_.relocate(X_WE_before, X_WF_before_);
   refused_.status = out_.guard.collision ? world::StepStatus::refused_unwanted_collision
                                          : world::StepStatus::refused_kinematics;
   refused_.fraction = 0.0;

@@ -84,7 +84,7 @@ class KinestheticLoop {
   filter::ModeController modes_;
   const world::StepResult* last_ = nullptr;
   /// Undoes the world step when the guard refuses its motion; returns the result to publish.
-  const world::StepResult& guarded(const Pose& X_WE_before, const std::vector<Pose>& X_WF_before);
+  const world::StepResult& guarded(const Pose& X_WE_before);
   MotionGuard* guard_ = nullptr;
   world::StepResult refused_;         // the world's state after an undone step, marked refused
   std::vector<Pose> X_WF_before_;     // frames 1..n before the step (scratch)

@@ -41,7 +41,7 @@ world::Scene table_scene() {
 }
 
 ArmGuard guard_at(const world::Scene& scene, const Pose& X_WE, const ArmGuardOptions& o = {}) {
-  const auto q = ArmGuard::configuration_for(puma(), X_WE, std::nullopt);
+  const auto q = robot::configuration_within_limits(puma(), X_WE, std::nullopt);
   EXPECT_TRUE(q.has_value());
   return ArmGuard(scene, puma(), q.value_or(robot::Joints::Zero()), o);
 }
@@ -129,7 +129,7 @@ TEST(ArmGuard, ThePalmDrivenOntoAMovableBlockIsRefusedToo) {
 TEST(ArmGuard, AStartInsideAnEnvelopeThrowsNamingThePair) {
   // The flange 6 cm above the table top: the palm (81.25 mm below the flange) is in the table.
   const Pose X_WE = down(0.65, -0.15, 0.07 + 0.06);
-  const auto q = ArmGuard::configuration_for(puma(), X_WE, std::nullopt);
+  const auto q = robot::configuration_within_limits(puma(), X_WE, std::nullopt);
   ASSERT_TRUE(q.has_value());
   try {
     ArmGuard g(table_scene(), puma(), *q, {});
@@ -139,11 +139,11 @@ TEST(ArmGuard, AStartInsideAnEnvelopeThrowsNamingThePair) {
   }
 }
 
-TEST(ArmGuard, ConfigurationForUnwrapsTheWristNextToTheNearConfiguration) {
+TEST(ArmGuard, TheConfigurationWithinLimitsUnwrapsTheWristNextToTheNearConfiguration) {
   // Joint 6 turned past pi (its limits are +-4.64 rad): the configuration for the same flange
   // pose keeps it there instead of wrapping it to (-pi, pi].
   const robot::RobotModel m = puma();
-  const auto q0 = ArmGuard::configuration_for(m, down(0.65, -0.15, 0.30), std::nullopt);
+  const auto q0 = robot::configuration_within_limits(m, down(0.65, -0.15, 0.30), std::nullopt);
   ASSERT_TRUE(q0.has_value());
   robot::Joints near = *q0;
   near(5) += 2.5;  // the flange turned about its axis
@@ -151,7 +151,7 @@ TEST(ArmGuard, ConfigurationForUnwrapsTheWristNextToTheNearConfiguration) {
   near(5) -= 2 * 3.14159265358979323846;  // the same pose, joint 6 on the far side of -pi
   ASSERT_GT(near(5), -4.64) << "still within joint 6's limits";
   ASSERT_LT(near(5), -3.14159265358979323846);
-  const auto q = ArmGuard::configuration_for(m, X_WE, near);
+  const auto q = robot::configuration_within_limits(m, X_WE, near);
   ASSERT_TRUE(q.has_value());
   EXPECT_NEAR((*q - near).norm(), 0.0, 1e-9);
 }
@@ -211,19 +211,19 @@ TEST(ArmGuard, AStartInSelfCollisionOrOutsideTheLimitsThrowsNamingWhy) {
   }
 }
 
-TEST(ArmGuard, ConfigurationForKeepsTheBranchOfTheNearConfiguration) {
+TEST(ArmGuard, TheConfigurationWithinLimitsKeepsTheBranchOfTheNearConfiguration) {
   const robot::RobotModel m = puma();
   const Pose X_WE = down(0.6, -0.1, 0.25);
-  const auto q_default = ArmGuard::configuration_for(m, X_WE, std::nullopt);
+  const auto q_default = robot::configuration_within_limits(m, X_WE, std::nullopt);
   ASSERT_TRUE(q_default.has_value());
   const robot::IkResult all = robot::inverse_kinematics(m, m.X_WB.inverse() * X_WE);
   for (const auto& s : all.solutions) {
     if (!s.within_limits) continue;
-    const auto q = ArmGuard::configuration_for(m, X_WE, s.q);
+    const auto q = robot::configuration_within_limits(m, X_WE, s.q);
     ASSERT_TRUE(q.has_value());
     EXPECT_EQ(robot::branch_of(m, *q), s.branch);
   }
-  EXPECT_FALSE(ArmGuard::configuration_for(m, down(1.5, 0, 0.3), std::nullopt).has_value());
+  EXPECT_FALSE(robot::configuration_within_limits(m, down(1.5, 0, 0.3), std::nullopt).has_value());
 }
 
 }  // namespace
