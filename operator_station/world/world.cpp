@@ -23,6 +23,7 @@ const char* to_string(StepStatus s) {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMinHeapCompaction = 64;  // entries before a waiting heap is first cleaned
 }
 
 World::World(Scene scene, const WorldParams& params, const Pose& X_WE)
@@ -205,6 +206,7 @@ void World::rebuild_units() {
   piece_travel_.assign(engine_.shape_count(), 0.0);
   piece_bounds_.assign(engine_.shape_count(), 0.0);
   parked_heaps_.assign(engine_.shape_count(), {});
+  heap_compact_at_.assign(engine_.shape_count(), kMinHeapCompaction);
   activate_all();
   state_now_valid_ = false;
   units_dirty_ = false;
@@ -249,9 +251,25 @@ void World::park(int i) {
     auto& heap = parked_heaps_[piece];
     heap.push_back({piece_travel_[piece] + share, i, park_count_[k]});
     std::push_heap(heap.begin(), heap.end(), std::greater<Parked>());
+    if (heap.size() >= heap_compact_at_[piece]) {  // amortised O(1): the limit doubles with live entries
+      heap.erase(std::remove_if(heap.begin(), heap.end(),
+                                [&](const Parked& p) {
+                                  const auto unit = static_cast<std::size_t>(p.unit);
+                                  return !parked_[unit] || park_count_[unit] != p.parking;
+                                }),
+                 heap.end());
+      std::make_heap(heap.begin(), heap.end(), std::greater<Parked>());
+      heap_compact_at_[piece] = std::max(kMinHeapCompaction, 2 * heap.size());
+    }
   };
   push(a);
   if (both_move) push(b);
+}
+
+std::size_t World::parked_entries() const {
+  std::size_t n = 0;
+  for (const auto& h : parked_heaps_) n += h.size();
+  return n;
 }
 
 // Moves the parked units that this step's motion could bring within reach back to active_, with

@@ -145,6 +145,9 @@ class World {
   const DistanceEngine& distance_engine() const { return engine_; }
   /// Active monitored piece pairs (after the last step's rebuild of the lists).
   std::size_t monitored_piece_pairs() const { return units_.size(); }
+  /// Entries in the broad phase's waiting heaps, stale ones included (diagnostics: stays within
+  /// a small multiple of the parked pairs).
+  std::size_t parked_entries() const;
 
   /// Narrow-phase pairs of the last step with their poses (for benchmarks: the same FCL calls).
   struct PairPose {
@@ -226,6 +229,9 @@ class World {
     bool operator>(const Parked& o) const { return key > o.key; }
   };
   std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
+  // Size at which a heap is cleared of stale entries (those of a pair since woken through its
+  // other piece's heap: a piece that never moves would otherwise keep them for ever).
+  std::vector<std::size_t> heap_compact_at_;
   std::vector<std::size_t> active_;   // sorted unit indices
   std::vector<char> parked_;          // per unit
   std::vector<unsigned> park_count_;  // per unit

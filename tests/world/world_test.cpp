@@ -381,6 +381,20 @@ TEST(WorldMovingPairs, FarApartMovingBodiesAreNotQueriedUntilTheyCanMeetAndAreTh
   EXPECT_LE(m.gap(), 2e-3 + m.w.params().unwanted_epsilon_m + 1e-12);
 }
 
+TEST(WorldMovingPairs, TheWaitingHeapsStaySmallWhenOneBodyOfAMovingPairNeverMoves) {
+  // The link's frame is a moving frame that stays put (like the pedestal's); the block dithers
+  // +-5 mm 0.1 m away, so their pair wakes (through the block's heap) and parks again every few
+  // steps. Its entry in the link's heap is then stale, and the link's travel never reaches it:
+  // without clean-up that heap would gain one entry per cycle (4000 here, one per step).
+  TwoMovers m(false);
+  const Pose X_link = m.w.frame_pose(m.link_frame);
+  for (int k = 0; k < 4000; ++k) {
+    const StepResult& r = m.w.step(make({k % 2 == 0 ? 0.005 : -0.005, 0, 0.3}), {X_link});
+    ASSERT_EQ(r.status, StepStatus::ok) << k;
+  }
+  EXPECT_LT(m.w.parked_entries(), 2 * 64u + 8u) << "heaps are cleaned at 64 entries, then at twice the live ones";
+}
+
 TEST(WorldMovingPairs, AWantedPairOfTwoMovingBodiesAndBodiesOnOneFrameAreNotChecked) {
   // Wanted: e.g. the fingers and the object they hold; contacts are against the environment.
   TwoMovers m(true);
