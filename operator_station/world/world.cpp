@@ -593,6 +593,11 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     auto pose_at = [&](int f, double s) {
       return s == 0 ? X0_[f] : s == 1 ? X1_[f] : Pose(X0_[f] * exp_se3(twists_[f], s));
     };
+    // Both frames at a, once: the nearest points' frame coordinates (s_ref is a or b), h(a) and
+    // the slope at a all need them.
+    const Pose Xk_a = pose_at(k, a);
+    const Pose Xkb_a = kb >= 0 ? pose_at(kb, a) : Pose::Identity();
+    auto pose_of = [&](int f, double s) { return s == a ? (f == k ? Xk_a : Xkb_a) : pose_at(f, s); };
     auto translates_only = [&](int f) { return twists_[f].omega.isZero(0.0); };
     // A point fixed in frame f at x (f coordinates) at parameter s, in W. A frame that only
     // translates carries its points along X0 x + s R0 v, exactly and without exp_se3.
@@ -600,10 +605,10 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       if (s == 0) return X0_[f] * x;
       if (s == 1) return X1_[f] * x;
       if (translates_only(f)) return X0_[f] * x + s * (X0_[f].linear() * twists_[f].v);
-      return pose_at(f, s) * x;
+      return pose_of(f, s) * x;
     };
     auto in_frame = [&](int f, double s, const Vector3& p_W) -> Vector3 {  // inverse of point_at
-      const Pose X = s == 0 ? X0_[f] : pose_at(f, s);
+      const Pose X = pose_of(f, s);
       return X.linear().transpose() * (p_W - X.translation());
     };
     const Vector3 x_F = in_frame(k, s_ref, st.pA);
@@ -617,7 +622,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     auto point_velocity = [&](int f, const Vector3& x, double s) -> Vector3 {
       if (f < 0) return Vector3::Zero();
       const Vector3 v_F = twists_[f].omega.cross(x) + twists_[f].v;
-      return s == 0 || translates_only(f) ? Vector3(X0_[f].linear() * v_F) : Vector3(pose_at(f, s).linear() * v_F);
+      return s == 0 || translates_only(f) ? Vector3(X0_[f].linear() * v_F) : Vector3(pose_of(f, s).linear() * v_F);
     };
     auto point_speed = [&](int f, const Vector3& x) {  // constant along the screw
       return f < 0 ? 0.0 : (twists_[f].v + twists_[f].omega.cross(x)).norm();
