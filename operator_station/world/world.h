@@ -237,8 +237,8 @@ class World {
   std::vector<unsigned> park_count_;  // per unit
   std::vector<double> park_lb_, park_travel_a_, park_travel_b_;  // per unit, at parking
   std::vector<char> near_;
-  std::vector<char> frame_needed_;
-  std::vector<int> feature_start_;  // per unit: M's and O's last supporting vertex (climb starts)  // per frame: a near pair rides on it (this step)
+  std::vector<char> frame_needed_;  // per frame: a near pair rides on it (this step)
+  std::vector<int> feature_start_;  // per unit: M's and O's last supporting vertex (climb starts)
   std::vector<Contact> scratch_contacts_;
   StepResult result_;
   std::vector<PairPose> last_queries_;
