@@ -369,4 +369,9 @@ std::vector<ConvexPiece> convex_decomposition(const std::vector<Vector3>& vertic
   return out;
 }
 
+std::string decomposition_failure(const std::string& why) {
+  return "the shape is not convex and its automatic convex decomposition failed: " + why +
+         "; give its convex pieces in 'pieces'";
+}
+
 }  // namespace teleprog::geometry

@@ -18,6 +18,7 @@
 #include "common/geometry/pose.h"
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace teleprog::geometry {
@@ -62,5 +63,9 @@ double mesh_volume(const std::vector<Vector3>& vertices, const std::vector<std::
 std::vector<ConvexPiece> convex_decomposition(const std::vector<Vector3>& vertices,
                                               const std::vector<std::vector<int>>& faces,
                                               const ConvexDecompositionOptions& options = {});
+
+/// What the scene loaders say when a non-convex shape given without pieces cannot be decomposed
+/// (`why`: the exception's message).
+std::string decomposition_failure(const std::string& why);
 
 }  // namespace teleprog::geometry

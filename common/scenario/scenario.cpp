@@ -207,8 +207,7 @@ std::vector<Shape> decompose(const Shape& shape, const config::Node& node) {
       pieces.push_back(std::move(s));
     }
   } catch (const geometry::ConvexDecompositionError& e) {
-    node.fail(std::string("the shape is not convex and its automatic convex decomposition failed: ") +
-              e.what() + "; give its convex pieces in 'pieces'");
+    node.fail(geometry::decomposition_failure(e.what()));
   }
   return pieces;
 }

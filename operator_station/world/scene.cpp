@@ -105,8 +105,7 @@ std::vector<Polyhedron> decompose(const Polyhedron& shape, const config::Node& n
       pieces.push_back(Polyhedron::convex_hull(piece.vertices, false));
     }
   } catch (const std::exception& e) {  // ConvexDecompositionError, PolyhedronError
-    node.fail(std::string("the shape is not convex and its automatic convex decomposition failed: ") +
-              e.what() + "; give its convex pieces in 'pieces'");
+    node.fail(geometry::decomposition_failure(e.what()));
   }
   return pieces;
 }
