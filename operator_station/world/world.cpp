@@ -206,20 +206,32 @@ void World::rebuild_units() {
   piece_travel_.assign(engine_.shape_count(), 0.0);
   piece_bounds_.assign(engine_.shape_count(), 0.0);
   parked_heaps_.assign(engine_.shape_count(), {});
+  heap_min_.assign(engine_.shape_count(), kInf);
   heap_compact_at_.assign(engine_.shape_count(), kMinHeapCompaction);
+  moving_pieces_.clear();
+  for (const Body& b : bodies_) {
+    if (b.frame < 0) continue;
+    for (int h : b.pieces) {
+      const Polyhedron& P = engine_.shape(h);
+      moving_pieces_.push_back({b.X_FB * P.sphere_center_O(), P.sphere_radius_m(), h, b.frame});
+    }
+  }
   activate_all();
   state_now_valid_ = false;
   units_dirty_ = false;
 }
 
 void World::compute_piece_bounds() {
-  for (const Body& b : bodies_) {
-    if (b.frame < 0) continue;
-    for (int h : b.pieces) {
-      const Polyhedron& P = engine_.shape(h);
-      piece_bounds_[static_cast<std::size_t>(h)] =
-          motion_bound(twists_[static_cast<std::size_t>(b.frame)], b.X_FB * P.sphere_center_O(), P.sphere_radius_m());
-    }
+  for (const MovingPiece& m : moving_pieces_) {
+    piece_bounds_[static_cast<std::size_t>(m.handle)] =
+        motion_bound(twists_[static_cast<std::size_t>(m.frame)], m.c_F, m.radius_m);
+  }
+}
+
+void World::add_travel(double fraction) {
+  for (const MovingPiece& m : moving_pieces_) {
+    const auto h = static_cast<std::size_t>(m.handle);
+    piece_travel_[h] += piece_bounds_[h] * fraction;
   }
 }
 
@@ -228,6 +240,7 @@ void World::activate_all() {
   for (std::size_t i = 0; i < units_.size(); ++i) active_[i] = i;
   std::fill(parked_.begin(), parked_.end(), 0);
   for (auto& h : parked_heaps_) h.clear();
+  std::fill(heap_min_.begin(), heap_min_.end(), kInf);
 }
 
 // Precondition: the unit's state is not exact and st.lb is a certified lower bound at the
@@ -261,6 +274,7 @@ void World::park(int i) {
       std::make_heap(heap.begin(), heap.end(), std::greater<Parked>());
       heap_compact_at_[piece] = std::max(kMinHeapCompaction, 2 * heap.size());
     }
+    heap_min_[piece] = heap.empty() ? kInf : heap.front().key;
   };
   push(a);
   if (both_move) push(b);
@@ -276,27 +290,27 @@ std::size_t World::parked_entries() const {
 // their lower bound decayed by the travel since parking. Needs piece_bounds_ of this step.
 void World::wake_parked() {
   bool woke = false;
-  for (const Body& body : bodies_) {
-    if (body.frame < 0) continue;
-    for (int h : body.pieces) {
-      auto& heap = parked_heaps_[static_cast<std::size_t>(h)];
-      const double reach = piece_travel_[static_cast<std::size_t>(h)] + piece_bounds_[static_cast<std::size_t>(h)];
-      while (!heap.empty() && heap.front().key <= reach) {
-        const Parked top = heap.front();
-        std::pop_heap(heap.begin(), heap.end(), std::greater<Parked>());
-        heap.pop_back();
-        const auto k = static_cast<std::size_t>(top.unit);
-        if (!parked_[k] || park_count_[k] != top.parking) continue;  // stale entry
-        const Unit& u = units_[k];
-        parked_[k] = 0;
-        state_now_[k].exact = false;
-        state_now_[k].lb = park_lb_[k] -
-                           (piece_travel_[static_cast<std::size_t>(u.moving_shape)] - park_travel_a_[k]) -
-                           (piece_travel_[static_cast<std::size_t>(u.env_shape)] - park_travel_b_[k]);
-        active_.push_back(k);
-        woke = true;
-      }
+  for (const MovingPiece& m : moving_pieces_) {
+    const auto h = static_cast<std::size_t>(m.handle);
+    const double reach = piece_travel_[h] + piece_bounds_[h];
+    if (heap_min_[h] > reach) continue;  // the usual case: the heap itself is not touched
+    auto& heap = parked_heaps_[h];
+    while (!heap.empty() && heap.front().key <= reach) {
+      const Parked top = heap.front();
+      std::pop_heap(heap.begin(), heap.end(), std::greater<Parked>());
+      heap.pop_back();
+      const auto k = static_cast<std::size_t>(top.unit);
+      if (!parked_[k] || park_count_[k] != top.parking) continue;  // stale entry
+      const Unit& u = units_[k];
+      parked_[k] = 0;
+      state_now_[k].exact = false;
+      state_now_[k].lb = park_lb_[k] -
+                         (piece_travel_[static_cast<std::size_t>(u.moving_shape)] - park_travel_a_[k]) -
+                         (piece_travel_[static_cast<std::size_t>(u.env_shape)] - park_travel_b_[k]);
+      active_.push_back(k);
+      woke = true;
     }
+    heap_min_[h] = heap.empty() ? kInf : heap.front().key;
   }
   if (woke) std::sort(active_.begin(), active_.end());
 }
@@ -404,10 +418,7 @@ const StepResult& World::relocate(const Pose& X_WE, const std::vector<Pose>& X_W
   // (evaluated below at the new poses), the others keep bounds that stay certified.
   compute_piece_bounds();
   wake_parked();
-  for (const Body& b : bodies_) {
-    if (b.frame < 0) continue;
-    for (int h : b.pieces) piece_travel_[static_cast<std::size_t>(h)] += piece_bounds_[static_cast<std::size_t>(h)];
-  }
+  add_travel(1.0);
   for (std::size_t k = 0; k < nf; ++k) frames_[k].X_WF = X0_[k];
   for (const std::size_t i : active_) bounds_[i] = 0.0;
   return finish_evaluation();
@@ -764,10 +775,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   for (std::size_t k = 0; k < nf; ++k) {
     frames_[k].X_WF = s_lo >= 1.0 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_lo));
   }
-  for (const Body& b : bodies_) {
-    if (b.frame < 0) continue;
-    for (int h : b.pieces) piece_travel_[static_cast<std::size_t>(h)] += piece_bounds_[static_cast<std::size_t>(h)] * s_lo;
-  }
+  add_travel(s_lo);
   std::size_t kept = 0;
   for (const std::size_t i : active_) {
     if (near_[i]) {
@@ -842,13 +850,14 @@ void World::collect_contacts(const std::vector<Pose>& X_WF, const std::vector<Un
       const Pose X_WM = piece_pose(u.moving_body, X_WF);
       const Pose X_WO = piece_pose(u.env_body, X_WF);
       const Vector3 toward_M = (st.pA - st.pB) / st.d;
-      double mis = 0;
+      // The contact's misalignment is make_contact's (between the two features); the features'
+      // own tilts are not asked for (each costs an acos).
       Feature f1 = M.shape.is_convex()
-                       ? support_feature(M.shape, X_WM, -toward_M, params_.contact, &mis, &feature_start_[2 * i])
-                       : located_feature(M.shape, X_WM, st.pA, -toward_M, params_.contact, &mis);
+                       ? support_feature(M.shape, X_WM, -toward_M, params_.contact, nullptr, &feature_start_[2 * i])
+                       : located_feature(M.shape, X_WM, st.pA, -toward_M, params_.contact, nullptr);
       Feature f2 = O.shape.is_convex()
-                       ? support_feature(O.shape, X_WO, toward_M, params_.contact, &mis, &feature_start_[2 * i + 1])
-                       : located_feature(O.shape, X_WO, st.pB, toward_M, params_.contact, &mis);
+                       ? support_feature(O.shape, X_WO, toward_M, params_.contact, nullptr, &feature_start_[2 * i + 1])
+                       : located_feature(O.shape, X_WO, st.pB, toward_M, params_.contact, nullptr);
       f1.object = u.moving_body;
       f2.object = u.env_body;
       result_.contacts.push_back(make_contact(M.shape, X_WM, f1, O.shape, X_WO, f2, toward_M,

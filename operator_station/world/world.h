@@ -192,6 +192,7 @@ class World {
   // reach the envelope before one of them has used up its half).
   void activate_all();
   void compute_piece_bounds();  // from twists_
+  void add_travel(double fraction);  // of this step's piece bounds, to the pieces' travel
   const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
   void park(int unit);
   void wake_parked();
@@ -222,6 +223,15 @@ class World {
   std::vector<double> thresholds_, bounds_;
   std::vector<double> piece_bounds_;  // per engine shape handle: this step's motion bound
   std::vector<double> piece_travel_;  // per handle: motion bounds summed over applied steps
+  // The pieces that ride on frames, with their bounding spheres in the frame: what every step
+  // reads for the motion bounds and the parked heaps, in one array (the bodies and the engine's
+  // polyhedra are scattered in memory, and reading them cost a cache miss per piece and step).
+  struct MovingPiece {
+    Vector3 c_F;  // sphere centre in the frame
+    double radius_m;
+    int handle, frame;
+  };
+  std::vector<MovingPiece> moving_pieces_;
   struct Parked {
     double key;  // piece_travel_ of the heap's piece at which the unit must be active again
     int unit;
@@ -229,6 +239,7 @@ class World {
     bool operator>(const Parked& o) const { return key > o.key; }
   };
   std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
+  std::vector<double> heap_min_;  // per handle: the smallest key of its heap (+inf when empty)
   // Size at which a heap is cleared of stale entries (those of a pair since woken through its
   // other piece's heap: a piece that never moves would otherwise keep them for ever).
   std::vector<std::size_t> heap_compact_at_;
