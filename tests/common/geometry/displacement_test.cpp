@@ -112,5 +112,21 @@ TEST(RotationVector, IsAxisTimesAngleAndZeroForTheIdentity) {
   EXPECT_TRUE(rotation_vector(R).isApprox(w, 1e-12));
 }
 
+// The tiny angles of a haptic step, both sides of the quaternion conversion's switch at trace 0
+// (2 pi / 3 = 2.094 rad: from the trace below, from the largest diagonal entry above), and
+// within 1e-9 of pi.
+TEST(RotationVector, RecoversAxisTimesAngleFromTinyAnglesToNearlyPi) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (const double angle : {1e-12, 1e-6, 1e-3, 0.5, 2.09, 2.10, 2.7, 3.0, 3.14159265258979}) {
+    for (int k = 0; k < 20; ++k) {
+      const Vector3 axis = Vector3(g(rng), g(rng), g(rng)).normalized();
+      const Matrix3 R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+      // 1e-12 rad: a few ulps of R's entries (each branch divides by a component >= 1/2).
+      EXPECT_LT((rotation_vector(R) - angle * axis).norm(), 1e-12) << angle;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::geometry
