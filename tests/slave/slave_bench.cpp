@@ -90,7 +90,22 @@ std::unique_ptr<VirtualSlave> make_b(Pose* E0) {
   return v;
 }
 
-void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_m) {
+// Step i's command: E lifted by press_m and pressed back by press_m / 4 (every other step stops at
+// contact when press_m > 0), y dithered by 0.1 mm; absolute targets, no drift.
+Pose command(const Pose& E0, long long i, double press_m) {
+  const double phase = (i % 2 == 0) ? 1.0 : -1.0;
+  Pose cmd = E0;
+  cmd.translation().y() += 1e-4 * phase;
+  cmd.translation().z() += phase > 0 ? press_m : -0.25 * press_m;
+  return cmd;
+}
+
+constexpr int kPasses = 3;  // the recorded pass and two repeats (StepTimings::add_pass)
+
+void run(benchmark::State& state, std::unique_ptr<VirtualSlave> (*make)(Pose*), double press_m) {
+  Pose E0;
+  const auto slave = make(&E0);
+  VirtualSlave& v = *slave;
   v.record_queries(true);
   const DistanceEngine& engine = v.world().distance_engine();
   test::StepTimings timings;
@@ -99,10 +114,7 @@ void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_
   std::size_t contacts = 0;
   double queries = 0;
   for (auto _ : state) {
-    const double phase = (i % 2 == 0) ? 1.0 : -1.0;
-    Pose cmd = E0;
-    cmd.translation().y() += 1e-4 * phase;
-    cmd.translation().z() += phase > 0 ? press_m : -0.25 * press_m;
+    const Pose cmd = command(E0, i, press_m);
     const auto t0 = Clock::now();
     const slave::SlaveResult& r = v.step(cmd);
     const auto t1 = Clock::now();
@@ -112,6 +124,20 @@ void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_
     queries += static_cast<double>(v.last_queries().size());
     timings.add(state, test::micros(t0, t1), engine, v.last_queries());
     ++i;
+  }
+  for (int pass = 1; pass < kPasses; ++pass) {
+    Pose E0_again;
+    const auto again = make(&E0_again);
+    again->record_queries(true);
+    test::StepTimings::Pass p;
+    for (long long k = 0; k < i; ++k) {
+      const Pose cmd = command(E0_again, k, press_m);
+      const auto t0 = Clock::now();
+      benchmark::DoNotOptimize(again->step(cmd).fraction);
+      const auto t1 = Clock::now();
+      p.add_step(test::micros(t0, t1), again->world().distance_engine(), again->last_queries());
+    }
+    timings.add_pass(std::move(p));
   }
   timings.report(state, engine);
   state.counters["fcl_calls_per_step"] = queries / static_cast<double>(std::max<long long>(1, i));
@@ -123,50 +149,53 @@ void run(benchmark::State& state, VirtualSlave& v, const Pose& E0, double press_
   state.counters["steps_refused"] = refused;
 }
 
-void BM_SlaveStepBlockTableWall(benchmark::State& state) {
-  Pose E0;
-  auto v = make_a(&E0);
-  run(state, *v, E0, 0.0);
-}
+void BM_SlaveStepBlockTableWall(benchmark::State& state) { run(state, make_a, 0.0); }
 
-void BM_SlaveStep30ObjectsPumaGripperBlock(benchmark::State& state) {
-  Pose E0;
-  auto v = make_b(&E0);
-  run(state, *v, E0, 2e-4);
-}
+void BM_SlaveStep30ObjectsPumaGripperBlock(benchmark::State& state) { run(state, make_b, 2e-4); }
 
-// (b) without the kinematics: the World step alone (collision check + contact determination)
-// with the same real PUMA link, gripper and held-block bodies, monitoring lists and commands; the
-// link and finger frames of each command are solved beforehand (IK + FK, outside the timing).
-void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
+// The World of (b) with the real PUMA link, gripper and held-block bodies and monitoring lists
+// of the virtual slave, and the two commands of run() (E and the link and finger frames, solved
+// by IK + FK here, outside any timing).
+struct WorldB {
+  std::unique_ptr<World> world;
+  std::vector<std::pair<Pose, std::vector<Pose>>> commands;  // steps alternate between the two
+};
+
+WorldB make_world_b() {
   Pose E0;
   auto v = make_b(&E0);
   const world::World& vw = v->world();
   Pose X_block;
-  World w(test::random_object_field(&X_block), vw.params(), vw.X_WE());
+  WorldB b;
+  b.world = std::make_unique<World>(test::random_object_field(&X_block), vw.params(), vw.X_WE());
+  World& w = *b.world;
   for (int f = 1; f < 10; ++f) w.add_frame("F" + std::to_string(f), vw.frame_pose(f));
-  for (const auto& b : v->robot_bodies()) w.add_moving_body(b.name, b.frame, Pose::Identity(), b.pieces);
+  for (const auto& body : v->robot_bodies()) w.add_moving_body(body.name, body.frame, Pose::Identity(), body.pieces);
   w.grasp("block");
   w.set_monitoring(v->wanted(), v->unwanted());
-  // Commands: E lifted (+0.2 mm) and pressed back (-0.05 mm), y dithered by 0.1 mm, as in run().
-  std::vector<std::pair<Pose, std::vector<Pose>>> commands;
-  for (const double phase : {1.0, -1.0}) {
-    Pose cmd = E0;
-    cmd.translation().y() += 1e-4 * phase;
-    cmd.translation().z() += phase > 0 ? 2e-4 : -0.5e-4;
+  for (long long k = 0; k < 2; ++k) {
+    const Pose cmd = command(E0, k, 2e-4);
     const auto q = v->ik(cmd, "rdn");
     if (!q) throw std::runtime_error("bench (b, world): command not reachable");
     v->set_joints(*q);
     std::vector<Pose> frames;
     for (int f = 1; f < 10; ++f) frames.push_back(v->world().frame_pose(f));
-    commands.emplace_back(cmd, frames);
+    b.commands.emplace_back(cmd, frames);
   }
   w.record_queries(true);
+  return b;
+}
+
+// (b) without the kinematics: the World step alone (collision check + contact determination)
+// with the same real PUMA link, gripper and held-block bodies, monitoring lists and commands.
+void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
+  WorldB b = make_world_b();
+  World& w = *b.world;
   const DistanceEngine& engine = w.distance_engine();
   test::StepTimings timings;
   long long i = 0, stopped = 0, refused = 0;
   for (auto _ : state) {
-    const auto& c = commands[static_cast<std::size_t>(i % 2)];
+    const auto& c = b.commands[static_cast<std::size_t>(i % 2)];
     const auto t0 = Clock::now();
     const StepResult& r = w.step(c.first, c.second);
     const auto t1 = Clock::now();
@@ -175,6 +204,18 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     refused += r.status == StepStatus::refused_unwanted_collision ? 1 : 0;
     timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
+  }
+  for (int pass = 1; pass < kPasses; ++pass) {
+    WorldB again = make_world_b();
+    test::StepTimings::Pass p;
+    for (long long k = 0; k < i; ++k) {
+      const auto& c = again.commands[static_cast<std::size_t>(k % 2)];
+      const auto t0 = Clock::now();
+      benchmark::DoNotOptimize(again.world->step(c.first, c.second).fraction);
+      const auto t1 = Clock::now();
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries());
+    }
+    timings.add_pass(std::move(p));
   }
   timings.report(state, engine);
   state.counters["steps_stopped"] = static_cast<double>(stopped);

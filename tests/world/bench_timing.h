@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace teleprog::world::test {
@@ -28,18 +30,29 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
 
 // The bare calls are timed in a replay after the run: step i's queries, in order, as one
 // iteration of a loop that makes only those FCL calls, the way a bare-FCL haptic loop would run
-// them (and in the same process, on the same shapes). The hot re-run of a step's queries right
-// after the step (which found the data in cache the step had just loaded) is reported too, as
-// bare_rerun_*: it is a lower bound, not what a loop doing only FCL calls sees. floor_*_p99_us:
+// them (and in the same process, on the same shapes). Each step's queries are also re-run right
+// after the step (bare_rerun_*), interleaved with the steps: the same shapes the step has just
+// touched, as warm as in the replay loop (the figures agree within a few per cent), and timed
+// within microseconds of the step, so both see the machine in the same state. floor_*_p99_us:
 // the p99 of plain arithmetic as long as the step's (and the bare calls') 75th percentile,
 // measured in the same run but not interleaved with it (see noise_floor_p99).
+//
+// Repeated passes (add_pass): on this shared machine any task longer than ~8 us sees ~25 us
+// interruptions in more than 1 % of its runs (a busy loop shows it: p99 ~8 us below that length,
+// ~30 us above), and its speed drifts by tens of per cent over seconds, so a p99 taken from two
+// separate loops compares the machine's interruption rate at two lengths, and two periods, more
+// than it compares the work. The benchmarks therefore run the same step sequence again on
+// identically built worlds, and min_of_passes_* take each step's minimum over the passes, of the
+// step and of its interleaved re-run (an interruption hits the same step in every pass with
+// probability ~1e-6): the step's own tail (slow steps, contact transitions) without the
+// machine's, against the bare calls timed beside it.
 struct StepTimings {
   std::vector<double> step_us, bare_us, rerun_us;
   std::vector<World::PairPose> queries;   // every step's queries, in order
   std::vector<std::size_t> query_begin;   // step i's queries start at query_begin[i]
 
-  /// Records one step that took step_us_measured and its queries (re-run once, hot). Sets the
-  /// benchmark's manual iteration time to the step's.
+  /// Records one step that took step_us_measured and its queries (re-run once, interleaved).
+  /// Sets the benchmark's manual iteration time to the step's.
   void add(benchmark::State& state, double step_us_measured, const DistanceEngine& engine,
            const std::vector<World::PairPose>& step_queries) {
     state.SetIterationTime(step_us_measured * 1e-6);
@@ -56,24 +69,64 @@ struct StepTimings {
     rerun_us.push_back(time_calls(engine, step_queries.data(), step_queries.size()));
   }
 
+  /// A repeated pass's steps, recorded with add_step and handed over with add_pass.
+  struct Pass {
+    std::vector<double> step_us, rerun_us;
+    std::vector<World::PairPose> queries;  // every step's, in order
+    /// Records one step's time and queries, and re-runs them as add() does.
+    void add_step(double us, const DistanceEngine& engine, const std::vector<World::PairPose>& step_queries) {
+      step_us.push_back(us);
+      queries.insert(queries.end(), step_queries.begin(), step_queries.end());
+      rerun_us.push_back(time_calls(engine, step_queries.data(), step_queries.size()));
+    }
+  };
+
+  /// Records a repeated pass of the same step sequence. Throws std::logic_error when it did not
+  /// repeat the recorded one bit for bit (the same number of steps, and the same FCL calls on
+  /// the same shapes at the same poses): its minimum would then compare different work.
+  void add_pass(Pass pass) {
+    const bool same_steps = pass.step_us.size() == step_us.size() && pass.queries.size() == queries.size();
+    std::size_t differs = queries.size();
+    for (std::size_t k = 0; same_steps && k < queries.size() && differs == queries.size(); ++k) {
+      const World::PairPose &a = queries[k], &b = pass.queries[k];
+      if (a.shape_a != b.shape_a || a.shape_b != b.shape_b || !(a.X_WA.matrix() == b.X_WA.matrix()) ||
+          !(a.X_WB.matrix() == b.X_WB.matrix())) {
+        differs = k;
+      }
+    }
+    if (!same_steps || differs < queries.size()) {
+      throw std::logic_error("bench: a repeated pass did not repeat the recorded one (" +
+                             std::to_string(pass.step_us.size()) + " steps and " +
+                             std::to_string(pass.queries.size()) + " FCL calls against " +
+                             std::to_string(step_us.size()) + " and " + std::to_string(queries.size()) +
+                             (same_steps ? ", first different call " + std::to_string(differs) : std::string()) +
+                             ")");
+    }
+    passes_.push_back(std::move(pass));
+  }
+
   /// Replays the recorded queries (the bare loop), then sets step/bare median and p99 [us],
-  /// their ratios, and the hot re-run figures.
+  /// their ratios, the interleaved re-run figures and, with repeated passes, the figures of the
+  /// per-step minima over the passes (min_of_passes_*: step against its interleaved re-run).
   void report(benchmark::State& state, const DistanceEngine& engine) {
     bare_us.clear();
     for (std::size_t i = 0; i < query_begin.size(); ++i) {
-      const std::size_t end = i + 1 < query_begin.size() ? query_begin[i + 1] : queries.size();
-      bare_us.push_back(time_calls(engine, queries.data() + query_begin[i], end - query_begin[i]));
+      bare_us.push_back(time_calls(engine, queries.data() + query_begin[i], calls_of(i)));
     }
-    const double step_med = percentile(step_us, 0.5), step_p99 = percentile(step_us, 0.99);
-    const double bare_med = percentile(bare_us, 0.5), bare_p99 = percentile(bare_us, 0.99);
-    state.counters["step_median_us"] = step_med;
-    state.counters["step_p99_us"] = step_p99;
-    state.counters["bare_fcl_median_us"] = bare_med;
-    state.counters["bare_fcl_p99_us"] = bare_p99;
-    state.counters["ratio_median"] = step_med / std::max(1e-3, bare_med);
-    state.counters["ratio_p99"] = step_p99 / std::max(1e-3, bare_p99);
+    set_figures(state, "", step_us, bare_us);
     state.counters["bare_rerun_median_us"] = percentile(rerun_us, 0.5);
     state.counters["bare_rerun_p99_us"] = percentile(rerun_us, 0.99);
+    if (!passes_.empty()) {
+      std::vector<double> step_min = step_us, rerun_min = rerun_us;
+      for (const Pass& p : passes_) {
+        for (std::size_t i = 0; i < step_min.size(); ++i) {
+          step_min[i] = std::min(step_min[i], p.step_us[i]);
+          rerun_min[i] = std::min(rerun_min[i], p.rerun_us[i]);
+        }
+      }
+      state.counters["passes"] = static_cast<double>(1 + passes_.size());
+      set_figures(state, "min_of_passes_", step_min, rerun_min);
+    }
     // At the 75th percentile length: the typical length of the slower half of the steps (steps
     // that stop at a contact take longer than those that do not).
     state.counters["floor_step_p99_us"] = noise_floor_p99(percentile(step_us, 0.75), step_us.size());
@@ -105,6 +158,22 @@ struct StepTimings {
   }
 
  private:
+  static void set_figures(benchmark::State& state, const std::string& prefix, const std::vector<double>& step,
+                          const std::vector<double>& bare) {
+    const double step_med = percentile(step, 0.5), step_p99 = percentile(step, 0.99);
+    const double bare_med = percentile(bare, 0.5), bare_p99 = percentile(bare, 0.99);
+    state.counters[prefix + "step_median_us"] = step_med;
+    state.counters[prefix + "step_p99_us"] = step_p99;
+    state.counters[prefix + "bare_fcl_median_us"] = bare_med;
+    state.counters[prefix + "bare_fcl_p99_us"] = bare_p99;
+    state.counters[prefix + "ratio_median"] = step_med / std::max(1e-3, bare_med);
+    state.counters[prefix + "ratio_p99"] = step_p99 / std::max(1e-3, bare_p99);
+  }
+
+  std::size_t calls_of(std::size_t i) const {
+    return (i + 1 < query_begin.size() ? query_begin[i + 1] : queries.size()) - query_begin[i];
+  }
+
   static double time_calls(const DistanceEngine& engine, const World::PairPose* q, std::size_t n) {
     Eigen::Vector3d pa, pb;
     double sink = 0;
@@ -116,6 +185,8 @@ struct StepTimings {
     benchmark::DoNotOptimize(sink);
     return micros(t0, t1);
   }
+
+  std::vector<Pass> passes_;  // the repeated passes
 };
 
 }  // namespace teleprog::world::test

@@ -67,28 +67,38 @@ Bench make_b() {
   return b;
 }
 
-void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
+// Step i's commands, absolute targets (no drift): slide to y = +-0.1 mm around the start pose,
+// keeping the contacts in (a); in (b) alternate a lift of press_m with a press press_m/4 below
+// contact, so every other step stops at contact. The links sway +-0.1 mm along x.
+void command(const Bench& b, long long i, bool move_links, double press_m, Pose* cmd,
+             std::vector<Pose>* link_cmd) {
+  const double phase = (i % 2 == 0) ? 1.0 : -1.0;
+  *cmd = b.E0;
+  cmd->translation().y() += 1e-4 * phase;
+  cmd->translation().z() += phase > 0 ? press_m : -0.25 * press_m;
+  link_cmd->resize(b.links.size());
+  for (std::size_t k = 0; k < b.links.size(); ++k) {
+    (*link_cmd)[k] = b.link0[k];
+    if (move_links) (*link_cmd)[k].translation().x() += 1e-4 * phase;
+  }
+}
+
+constexpr int kPasses = 3;  // the recorded pass and two repeats (StepTimings::add_pass)
+
+void run(benchmark::State& state, Bench (*make)(), bool move_links, double press_m) {
+  Bench b = make();
   World& w = *b.world;
   w.record_queries(true);
   test::StepTimings timings;
-  std::vector<Pose> link_cmd(b.links.size());
+  Pose cmd;
+  std::vector<Pose> link_cmd;
   const DistanceEngine& engine = w.distance_engine();
   long long i = 0;
   double status_count[4] = {0, 0, 0, 0};
   std::size_t contacts = 0;
   int queries = 0;
   for (auto _ : state) {
-    // Absolute targets (no drift): slide to y = +-0.1 mm around the start pose, keeping the
-    // contacts in (a); in (b) alternate a lift of press_m with a press press_m/4 below contact,
-    // so every other step stops at contact. The links sway +-0.1 mm along x.
-    const double phase = (i % 2 == 0) ? 1.0 : -1.0;
-    Pose cmd = b.E0;
-    cmd.translation().y() += 1e-4 * phase;
-    cmd.translation().z() += phase > 0 ? press_m : -0.25 * press_m;
-    for (std::size_t k = 0; k < b.links.size(); ++k) {
-      link_cmd[k] = b.link0[k];
-      if (move_links) link_cmd[k].translation().x() += 1e-4 * phase;
-    }
+    command(b, i, move_links, press_m, &cmd, &link_cmd);
     const auto t0 = Clock::now();
     const StepResult& r = w.step(cmd, link_cmd);
     const auto t1 = Clock::now();
@@ -98,6 +108,19 @@ void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
     queries = r.distance_queries;
     timings.add(state, test::micros(t0, t1), engine, w.last_queries());
     ++i;
+  }
+  for (int pass = 1; pass < kPasses; ++pass) {
+    Bench again = make();
+    again.world->record_queries(true);
+    test::StepTimings::Pass p;
+    for (long long k = 0; k < i; ++k) {
+      command(again, k, move_links, press_m, &cmd, &link_cmd);
+      const auto t0 = Clock::now();
+      benchmark::DoNotOptimize(again.world->step(cmd, link_cmd).fraction);
+      const auto t1 = Clock::now();
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries());
+    }
+    timings.add_pass(std::move(p));
   }
   timings.report(state, engine);
   state.counters["fcl_calls_per_step"] = queries;
@@ -110,13 +133,11 @@ void run(benchmark::State& state, Bench& b, bool move_links, double press_m) {
 }
 
 void BM_StepBlockTableWall(benchmark::State& state) {
-  Bench b = make_a();
-  run(state, b, false, 0.0);
+  run(state, make_a, false, 0.0);
 }
 
 void BM_Step30ObjectsPlusLinks(benchmark::State& state) {
-  Bench b = make_b();
-  run(state, b, true, 2e-4);
+  run(state, make_b, true, 2e-4);
 }
 
 // Context: bare FCL distance for every monitored pair (no culling) in scene (b).
