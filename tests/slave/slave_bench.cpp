@@ -122,7 +122,7 @@ void run(benchmark::State& state, std::unique_ptr<VirtualSlave> (*make)(Pose*), 
     counts[static_cast<int>(r.status)]++;
     contacts = r.contacts.size();
     queries += static_cast<double>(v.last_queries().size());
-    timings.add(state, test::micros(t0, t1), engine, v.last_queries());
+    timings.add(state, test::micros(t0, t1), engine, v.last_queries(), r.status == SlaveStatus::stopped_at_contact);
     ++i;
   }
   for (int pass = 1; pass < kPasses; ++pass) {
@@ -202,7 +202,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     benchmark::DoNotOptimize(r.fraction);
     stopped += r.status == StepStatus::stopped_at_contact ? 1 : 0;
     refused += r.status == StepStatus::refused_unwanted_collision ? 1 : 0;
-    timings.add(state, test::micros(t0, t1), engine, w.last_queries());
+    timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
   for (int pass = 1; pass < kPasses; ++pass) {

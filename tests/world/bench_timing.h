@@ -46,15 +46,21 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
 // step and of its interleaved re-run (an interruption hits the same step in every pass with
 // probability ~1e-6): the step's own tail (slow steps, contact transitions) without the
 // machine's, against the bare calls timed beside it.
+//
+// Steps of different kinds (add's `stopped`: the steps that stop at a contact, which determine
+// it, and the steps that move freely) take different times; the benchmarks alternate them one to
+// one, and the median of such a split is the slowest step of the faster kind, not a typical
+// step. min_of_passes_{moving,stopped}_* give each kind's own figures.
 struct StepTimings {
   std::vector<double> step_us, bare_us, rerun_us;
+  std::vector<char> stopped;              // per step: it stopped at a contact
   std::vector<World::PairPose> queries;   // every step's queries, in order
   std::vector<std::size_t> query_begin;   // step i's queries start at query_begin[i]
 
   /// Records one step that took step_us_measured and its queries (re-run once, interleaved).
   /// Sets the benchmark's manual iteration time to the step's.
   void add(benchmark::State& state, double step_us_measured, const DistanceEngine& engine,
-           const std::vector<World::PairPose>& step_queries) {
+           const std::vector<World::PairPose>& step_queries, bool stopped_at_contact) {
     state.SetIterationTime(step_us_measured * 1e-6);
     if (step_us.empty()) {  // no reallocation of the recorded queries between steps
       const auto n = static_cast<std::size_t>(state.max_iterations);
@@ -64,6 +70,7 @@ struct StepTimings {
       queries.reserve(4 * n);
     }
     step_us.push_back(step_us_measured);
+    stopped.push_back(stopped_at_contact ? 1 : 0);
     query_begin.push_back(queries.size());
     queries.insert(queries.end(), step_queries.begin(), step_queries.end());
     rerun_us.push_back(time_calls(engine, step_queries.data(), step_queries.size()));
@@ -126,6 +133,15 @@ struct StepTimings {
       }
       state.counters["passes"] = static_cast<double>(1 + passes_.size());
       set_figures(state, "min_of_passes_", step_min, rerun_min);
+      std::vector<double> kind_step[2], kind_bare[2];
+      for (std::size_t i = 0; i < step_min.size(); ++i) {
+        kind_step[stopped[i] != 0].push_back(step_min[i]);
+        kind_bare[stopped[i] != 0].push_back(rerun_min[i]);
+      }
+      if (!kind_step[0].empty() && !kind_step[1].empty()) {
+        set_figures(state, "min_of_passes_moving_", kind_step[0], kind_bare[0]);
+        set_figures(state, "min_of_passes_stopped_", kind_step[1], kind_bare[1]);
+      }
     }
     // At the 75th percentile length: the typical length of the slower half of the steps (steps
     // that stop at a contact take longer than those that do not).

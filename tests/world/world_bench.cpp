@@ -106,7 +106,7 @@ void run(benchmark::State& state, Bench (*make)(), bool move_links, double press
     contacts = r.contacts.size();
     status_count[static_cast<int>(r.status)]++;
     queries = r.distance_queries;
-    timings.add(state, test::micros(t0, t1), engine, w.last_queries());
+    timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
   for (int pass = 1; pass < kPasses; ++pass) {
