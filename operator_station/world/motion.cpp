@@ -33,13 +33,24 @@ double v_inverse_coefficient(double th) {
   if (th < kSeriesAngle) return 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0;
   return (1.0 - th * std::sin(th) / (2.0 * (1.0 - std::cos(th)))) / t2;
 }
+
+// The rotation vector of an exact rotation (the world's poses are orthonormalised on entry) from
+// its skew part (2 sin(angle) axis) and trace (1 + 2 cos(angle)) with one atan2: this runs for
+// every frame every step, and Eigen's AngleAxis (geometry::rotation_vector) goes through a
+// quaternion (a sqrt, a division, a norm and the atan2), twice the cost. Near pi the skew part
+// vanishes with the axis in it: the quaternion path there (cos < -0.9, angle > 2.69 rad).
+Vector3 rotation_vector_of_rotation(const Matrix3& R) {
+  const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double c = 0.5 * (R.trace() - 1.0);
+  if (c < -0.9) return geometry::rotation_vector(R);
+  const double two_sin = w.norm();
+  return two_sin == 0.0 ? Vector3::Zero() : Vector3(w * (std::atan2(0.5 * two_sin, c) / two_sin));
+}
 }  // namespace
 
 Twist log_se3(const Pose& X) {
   Twist xi;
-  const Eigen::AngleAxisd aa(X.linear());
-  xi.omega = aa.axis() * aa.angle();
-  if (aa.angle() == 0.0) xi.omega.setZero();
+  xi.omega = rotation_vector_of_rotation(X.linear());
   // v = V^-1 t, applied directly (this runs for every frame every world step).
   const Vector3& t = X.translation();
   const Vector3 wt = xi.omega.cross(t);
