@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace teleprog::world {
@@ -73,6 +74,34 @@ Pose exp_se3(const Twist& xi, double s) {
 
 double motion_bound(const Twist& xi, const Vector3& c, double r) {
   return (xi.v + xi.omega.cross(c)).norm() + xi.omega.norm() * r;
+}
+
+ChordBound chord_bound(const Pose& X) {
+  constexpr double kPi = 3.14159265358979323846;
+  ChordBound b;
+  b.X = X;
+  const Matrix3& R = X.linear();
+  const double cos_angle = 0.5 * (R.trace() - 1.0);
+  if (!(cos_angle > 0.0)) {  // beyond pi/2 (never within a haptic step): the bounds for any angle
+    b.angle_rad = kPi;
+    b.k = 0.5 * kPi;
+    return b;
+  }
+  // sin(angle) from the skew part, exact for small angles where 1 - cos(angle) is not. asin's
+  // series has coefficients 1, then at most 1/6: asin(s) <= s + s^3 / (6 (1 - s^2)).
+  const double s = std::min(1.0, 0.5 * Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)).norm());
+  const double angle = s < 0.99 ? s + s * s * s / (6.0 * (1.0 - s * s)) : 0.5 * kPi;
+  // Slack for the rounding of s (a few ulps of R's entries).
+  b.angle_rad = std::min(0.5 * kPi, angle) * (1.0 + 1e-12) + 1e-15;
+  // x / sin(x) - 1 <= x^2 / 5 for x = angle/2 <= pi/4 (its series coefficients are positive, and
+  // (x / sin(x) - 1) / x^2 rises from 1/6 to 0.18 there).
+  b.k = 1.0 + b.angle_rad * b.angle_rad / 20.0;
+  return b;
+}
+
+double motion_bound(const ChordBound& b, const Vector3& c, double r) {
+  // A point p within r of c: |X p - p| <= |X c - c| + |R - I| r, and |R - I| = 2 sin(angle/2) <= angle.
+  return b.k * ((b.X * c - c).norm() + b.angle_rad * r);
 }
 
 }  // namespace teleprog::world

@@ -19,4 +19,20 @@ geometry::Pose exp_se3(const Twist& xi, double s);
 /// travels for s in [0, 1]: |v + omega x c| + |omega| r (the body speed is constant in s).
 double motion_bound(const Twist& xi, const geometry::Vector3& center_F, double radius_m);
 
+/// The same bound without the log, from the end points of the motion X (= exp(xi), in the
+/// moving frame): a point's screw path is at most k times its chord |X p - p|, with
+/// k = (angle/2) / sin(angle/2), so the points within r of c travel at most
+/// k (|X c - c| + angle r).
+/// `angle_rad` and `k` are upper bounds (series bounds below pi/2, pi and pi/2 above).
+struct ChordBound {
+  geometry::Pose X = geometry::Pose::Identity();
+  double angle_rad = 0;  ///< >= the rotation angle of X
+  double k = 1;          ///< >= screw path / chord for every point
+};
+/// Precondition: X's rotation is orthonormal.
+ChordBound chord_bound(const geometry::Pose& X);
+/// Upper bound [m] on the path of any point within `radius_m` of `center_F` along the screw
+/// motion exp(s log X), s in [0, 1].
+double motion_bound(const ChordBound& b, const geometry::Vector3& center_F, double radius_m);
+
 }  // namespace teleprog::world

@@ -224,7 +224,7 @@ void World::rebuild_units() {
 void World::compute_piece_bounds() {
   for (const MovingPiece& m : moving_pieces_) {
     piece_bounds_[static_cast<std::size_t>(m.handle)] =
-        motion_bound(twists_[static_cast<std::size_t>(m.frame)], m.c_F, m.radius_m);
+        motion_bound(motions_[static_cast<std::size_t>(m.frame)], m.c_F, m.radius_m);
   }
 }
 
@@ -408,11 +408,11 @@ const StepResult& World::relocate(const Pose& X_WE, const std::vector<Pose>& X_W
   }
   queries_ = 0;
   last_queries_.clear();
-  twists_.resize(nf);
+  motions_.resize(nf);
   X0_.resize(nf);
   for (std::size_t k = 0; k < nf; ++k) {
     X0_[k] = k == 0 ? X_WE : X_WF[k - 1];
-    twists_[k] = log_se3(frames_[k].X_WF.inverse() * X0_[k]);
+    motions_[k] = chord_bound(frames_[k].X_WF.inverse() * X0_[k]);
   }
   // The displacement counts as travel: parked pairs it could bring within reach become active
   // (evaluated below at the new poses), the others keep bounds that stay certified.
@@ -496,6 +496,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   X1_.resize(nf);
   Xs_.resize(nf);
   twists_.resize(nf);
+  motions_.resize(nf);
   for (std::size_t k = 0; k < nf; ++k) {
     X0_[k] = frames_[k].X_WF;
     X1_[k] = k == 0 ? X_WE_cmd : (k - 1 < X_WF_cmd.size() ? X_WF_cmd[k - 1] : X0_[k]);
@@ -504,7 +505,9 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
             .lpNorm<Eigen::Infinity>() > 1e-12) {
       X1_[k].linear() = geometry::orthonormalize(X1_[k].linear());
     }
-    twists_[k] = log_se3(X0_[k].inverse() * X1_[k]);
+    // The motion bounds need no log; the twists (screw interpolation) are taken only for the
+    // frames that near pairs ride on, and for the others only when the step stops short.
+    motions_[k] = chord_bound(X0_[k].inverse() * X1_[k]);
   }
   const double tol_pen = params_.penetration_tolerance_m;
   const double tol_c = params_.contact_tolerance_m;
@@ -568,6 +571,9 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       const int f = bodies_[static_cast<std::size_t>(body)].frame;
       if (f >= 0) frame_needed_[static_cast<std::size_t>(f)] = 1;
     }
+  }
+  for (std::size_t k = 0; k < nf; ++k) {
+    if (frame_needed_[k]) twists_[k] = log_se3(motions_[k].X);
   }
   auto configure = [&](double s) {
     for (std::size_t k = 0; k < nf; ++k) {
@@ -773,7 +779,12 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     return finish(0.0);
   }
   for (std::size_t k = 0; k < nf; ++k) {
-    frames_[k].X_WF = s_lo >= 1.0 ? X1_[k] : Pose(X0_[k] * exp_se3(twists_[k], s_lo));
+    if (s_lo >= 1.0) {
+      frames_[k].X_WF = X1_[k];
+      continue;
+    }
+    if (!frame_needed_[k]) twists_[k] = log_se3(motions_[k].X);
+    frames_[k].X_WF = X0_[k] * exp_se3(twists_[k], s_lo);
   }
   add_travel(s_lo);
   std::size_t kept = 0;

@@ -191,7 +191,7 @@ class World {
   // A pair of two moving pieces waits in both pieces' heaps with half its slack each (it cannot
   // reach the envelope before one of them has used up its half).
   void activate_all();
-  void compute_piece_bounds();  // from twists_
+  void compute_piece_bounds();  // from motions_
   void add_travel(double fraction);  // of this step's piece bounds, to the pieces' travel
   const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
   void park(int unit);
@@ -217,7 +217,8 @@ class World {
   bool state_now_valid_ = false;
 
   // scratch (kept to avoid allocation in step)
-  std::vector<Twist> twists_;
+  std::vector<Twist> twists_;         // per frame: log of this step's motion (where needed)
+  std::vector<ChordBound> motions_;  // per frame: this step's motion, for the motion bounds
   std::vector<Pose> X0_, X1_, Xs_;
   std::vector<UnitState> s_lo_, s_try_, s_hi_;
   std::vector<double> thresholds_, bounds_;

@@ -54,5 +54,32 @@ TEST(ScrewMotion, NoPointOfAPieceTravelsFartherThanTheMotionBound) {
   }
 }
 
+// The log-free bound: never below any point's screw path |v + omega x p| (constant speed in s),
+// for rotations from 1e-9 rad to nearly pi; and, for a haptic step's small rotations, no looser
+// than the twist's bound by more than the k - 1 ~ angle^2 / 20 it allows.
+TEST(ScrewMotion, TheChordBoundCoversEveryPointsScrewPathAndIsTightForSmallRotations) {
+  std::mt19937 rng(13);
+  for (const double angle : {0.0, 1e-9, 1e-4, 1e-2, 0.3, 1.0, 1.5, 1.6, 2.5, 3.1}) {
+    for (int k = 0; k < 50; ++k) {
+      Twist xi;
+      xi.omega = angle * random_vector(rng, 1.0).normalized();
+      xi.v = random_vector(rng, 0.1);
+      const Pose X = exp_se3(xi, 1.0);
+      const ChordBound b = chord_bound(X);
+      const Vector3 c = random_vector(rng, 0.3);
+      const double r = 0.05;
+      const double bound = motion_bound(b, c, r);
+      for (int j = 0; j < 20; ++j) {
+        const Vector3 p = c + r * random_vector(rng, 1.0).normalized() * std::uniform_real_distribution<double>(0, 1)(rng);
+        // 1e-15 m: the rounding of the path itself.
+        EXPECT_LE((xi.v + xi.omega.cross(p)).norm(), bound + 1e-15) << angle;
+      }
+      if (angle <= 1e-2) {
+        EXPECT_LE(bound, motion_bound(xi, c, r) * (1.0 + angle * angle / 10.0) + 1e-15) << angle;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleprog::world
