@@ -165,6 +165,19 @@ Eigen::Vector3d Node::as<Eigen::Vector3d>() const {
   return Eigen::Vector3d(values[0], values[1], values[2]);
 }
 
+template <>
+std::vector<Eigen::Vector3d> Node::as<std::vector<Eigen::Vector3d>>() const {
+  if (!node_.IsSequence()) fail("expected a list of [x, y, z] points");
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < node_.size(); ++i) points.push_back(at(i).as<Eigen::Vector3d>());
+  return points;
+}
+
+std::string resolve_path(const std::string& base_dir, const std::string& file) {
+  if (file.empty() || file[0] == '/' || base_dir.empty()) return file;
+  return base_dir + "/" + file;
+}
+
 double required_non_negative(const Node& node, const std::string& key) {
   const Node child = node[key];
   const double value = child.as<double>();

@@ -117,6 +117,12 @@ template <> bool Node::as<bool>() const;
 template <> std::string Node::as<std::string>() const;
 template <> std::vector<double> Node::as<std::vector<double>>() const;
 template <> Eigen::Vector3d Node::as<Eigen::Vector3d>() const;
+/// A list of [x, y, z] points.
+template <> std::vector<Eigen::Vector3d> Node::as<std::vector<Eigen::Vector3d>>() const;
+
+/// A file named in a config, relative to the config's directory `base_dir`: unchanged when it is
+/// absolute or base_dir is empty.
+std::string resolve_path(const std::string& base_dir, const std::string& file);
 
 /// A finite number >= 0 at `key` (e.g. a delay); @throws Error otherwise.
 double required_non_negative(const Node& node, const std::string& key);

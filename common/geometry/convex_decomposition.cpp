@@ -308,8 +308,7 @@ std::vector<ConvexPiece> convex_decomposition(const std::vector<Vector3>& vertic
       if (++leaves > options.max_cells) {
         throw ConvexDecompositionError("convex decomposition: needs more than " +
                                        std::to_string(options.max_cells) +
-                                       " cells (a finely tessellated concave surface?): give the "
-                                       "convex pieces explicitly");
+                                       " cells (a finely tessellated concave surface?)");
       }
       if (winding_number(vertices, faces, centroid_of(item.cell)) > 0.5) pieces.push_back(std::move(item.cell));
       continue;
@@ -345,8 +344,7 @@ std::vector<ConvexPiece> convex_decomposition(const std::vector<Vector3>& vertic
   }
   if (static_cast<int>(pieces.size()) > options.max_pieces) {
     throw ConvexDecompositionError("convex decomposition: needs " + std::to_string(pieces.size()) +
-                                   " pieces, more than " + std::to_string(options.max_pieces) +
-                                   ": give the convex pieces explicitly");
+                                   " pieces, more than " + std::to_string(options.max_pieces));
   }
   std::vector<ConvexPiece> out;
   double total = 0.0;

@@ -16,18 +16,6 @@ namespace {
 
 using geometry::Vector3;
 
-std::string join(const std::string& dir, const std::string& file) {
-  if (file.empty() || file[0] == '/' || dir.empty()) return file;
-  return dir + "/" + file;
-}
-
-std::vector<Vector3> parse_points(const config::Node& list) {
-  if (!list.is_sequence()) list.fail("expected a list of [x, y, z] points");
-  std::vector<Vector3> points;
-  for (std::size_t i = 0; i < list.size(); ++i) points.push_back(list.at(i).as<Vector3>());
-  return points;
-}
-
 std::vector<std::vector<int>> parse_faces(const config::Node& faces, std::size_t vertex_count) {
   if (!faces.is_sequence()) faces.fail("expected a list of vertex index lists");
   std::vector<std::vector<int>> loops;
@@ -161,7 +149,7 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
   } else if (type == "convex") {
     node.check_keys({"type", "vertices_m", "pose"});
     shape.type = ShapeType::kConvex;
-    shape.vertices_m = parse_points(node["vertices_m"]);
+    shape.vertices_m = node["vertices_m"].as<std::vector<Vector3>>();
     if (shape.vertices_m.size() < 4) node["vertices_m"].fail("a convex shape needs at least 4 vertices");
     shape.convex = true;
   } else if (type == "mesh") {
@@ -179,10 +167,10 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
         node["file"].fail("unsupported mesh format '" + geometry::mesh_file_extension(file) +
                           "' (expected Wavefront .obj or STL .stl)");
       }
-      shape.mesh_file = join(base_dir, file);
+      shape.mesh_file = config::resolve_path(base_dir, file);
       read_mesh(node["file"], shape.mesh_file, shape.scale, shape);
     } else {
-      shape.vertices_m = parse_points(node["vertices_m"]);
+      shape.vertices_m = node["vertices_m"].as<std::vector<Vector3>>();
       if (shape.vertices_m.size() < 4) node["vertices_m"].fail("a mesh needs at least 4 vertices");
       shape.faces = parse_faces(node["faces"], shape.vertices_m.size());
     }
@@ -399,7 +387,7 @@ std::vector<Object> Scenario::true_objects() const {
 
 namespace {
 robot::RobotModel load_robot_file(const config::Node& at, const std::string& base_dir) {
-  const std::string file = join(base_dir, at.as<std::string>());
+  const std::string file = config::resolve_path(base_dir, at.as<std::string>());
   std::ifstream probe(file);
   if (!probe) at.fail("cannot read robot file '" + file + "'");
   return robot::load_robot_model(file);
@@ -475,7 +463,7 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
   if (robot.is_map() && !robot.has("file")) {
     s.robot_inline = robot;
   } else {
-    s.robot_file = join(base_dir, (robot.is_map() ? robot["file"] : robot).as<std::string>());
+    s.robot_file = config::resolve_path(base_dir, (robot.is_map() ? robot["file"] : robot).as<std::string>());
   }
   const config::Node scene = root["scene"];
   scene.check_keys({"objects", "wanted", "unwanted"});

@@ -10,18 +10,6 @@
 namespace teleprog::world {
 namespace {
 
-std::string join(const std::string& dir, const std::string& file) {
-  if (file.empty() || file[0] == '/' || dir.empty()) return file;
-  return dir + "/" + file;
-}
-
-std::vector<Vector3> parse_points(const config::Node& list) {
-  if (!list.is_sequence()) list.fail("expected a list of [x, y, z] points");
-  std::vector<Vector3> points;
-  for (std::size_t i = 0; i < list.size(); ++i) points.push_back(list.at(i).as<Vector3>());
-  return points;
-}
-
 struct ShapeSpec {
   Polyhedron shape;
   bool declared_convex = false;  // type convex/box, or mesh with convex: true
@@ -39,7 +27,7 @@ ShapeSpec parse_shape(const config::Node& node, const std::string& base_dir) {
       spec.declared_convex = true;
     } else if (type == "convex") {
       node.check_keys({"type", "vertices_m", "pose"});
-      spec.shape = Polyhedron::convex_hull(parse_points(node["vertices_m"]), true);
+      spec.shape = Polyhedron::convex_hull(node["vertices_m"].as<std::vector<Vector3>>(), true);
       spec.declared_convex = true;
     } else if (type == "mesh") {
       node.check_keys({"type", "file", "scale", "vertices_m", "faces", "convex", "pose"});
@@ -56,12 +44,12 @@ ShapeSpec parse_shape(const config::Node& node, const std::string& base_dir) {
                             "' (expected Wavefront .obj or STL .stl)");
         }
         try {
-          spec.shape = Polyhedron::load_mesh_file(join(base_dir, file), scale);
+          spec.shape = Polyhedron::load_mesh_file(config::resolve_path(base_dir, file), scale);
         } catch (const PolyhedronError& e) {
           node["file"].fail(e.what());
         }
       } else {
-        const auto vertices = parse_points(node["vertices_m"]);
+        const auto vertices = node["vertices_m"].as<std::vector<Vector3>>();
         const config::Node faces = node["faces"];
         if (!faces.is_sequence()) faces.fail("expected a list of vertex index lists");
         std::vector<std::vector<int>> loops;

@@ -154,6 +154,43 @@ TEST(SceneLoad, AConvexDeclarationThatIsNotConvexIsRejected) {
   EXPECT_FALSE(s.objects[0].shape.is_convex());
 }
 
+// A comb of `teeth` teeth (10 mm wide, 10 mm apart) on a 10 mm spine, 10 mm thick, as a mesh
+// without its pieces: one piece per tooth and one for the spine. 70 teeth need 71 pieces, more
+// than the decomposition allows, and the load says so at the shape, with what to do instead.
+std::string comb_object(int teeth) {
+  std::vector<std::pair<int, int>> outline = {{0, 0}, {2 * teeth - 1, 0}};  // counter-clockwise
+  for (int i = teeth - 1; i >= 0; --i) {
+    outline.push_back({2 * i + 1, 2});
+    outline.push_back({2 * i, 2});
+    if (i > 0) outline.push_back({2 * i, 1}), outline.push_back({2 * i - 1, 1});
+  }
+  const int n = static_cast<int>(outline.size());
+  std::string vertices, bottom, top, sides;
+  for (int z = 0; z < 2; ++z) {
+    for (const auto& [x, y] : outline) {
+      vertices += (vertices.empty() ? "" : ",") + std::string("[") + std::to_string(0.01 * x) + "," +
+                  std::to_string(0.01 * y) + "," + std::to_string(0.01 * z) + "]";
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    bottom += (i ? "," : "") + std::to_string(n - 1 - i);  // seen from below
+    top += (i ? "," : "") + std::to_string(n + i);
+    const int j = (i + 1) % n;
+    sides += ",[" + std::to_string(i) + "," + std::to_string(j) + "," + std::to_string(n + j) + "," +
+             std::to_string(n + i) + "]";
+  }
+  return "scene:\n  objects:\n    - name: comb\n      shape:\n        type: mesh\n        vertices_m: [" +
+         vertices + "]\n        faces: [[" + bottom + "],[" + top + "]" + sides + "]\n";
+}
+
+TEST(SceneLoad, AShapeTooIntricateToDecomposeIsRejectedAskingForItsPieces) {
+  EXPECT_EQ(load_text(comb_object(3)).objects[0].pieces.size(), 4u);  // the same shape, 3 teeth
+  expect_rejected(comb_object(70), "objects[0].shape",
+                  "the shape is not convex and its automatic convex decomposition failed: "
+                  "convex decomposition: needs 71 pieces, more than 64; give its convex pieces in "
+                  "'pieces'");
+}
+
 TEST(SceneLoad, AnAutomaticallyDecomposedBracketStopsABlockExactlyLikeItsDeclaredPieces) {
   // The L-bracket mesh (foot 100 x 20 x 10 mm along x, upright 10 x 20 x 100 mm at x < 10 mm),
   // with and without its declared pieces; a 10 mm cube held above the foot next to the upright

@@ -24,6 +24,24 @@ TEST(Config, ReadsTypedFields) {
   EXPECT_EQ(root.optional<int>("missing", 7), 7);
 }
 
+TEST(Config, ReadsListsOfPointsAndNamesTheBadPoint) {
+  const auto doc = load_string("p: [[0, 0, 1], [1, 2, 3]]\nq: [[0, 0, 1], [1, 2]]\nr: 4\n", "t.yaml");
+  const auto points = doc.root().required<std::vector<Eigen::Vector3d>>("p");
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_TRUE(points[1].isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_EQ(error_of([&] { doc.root().required<std::vector<Eigen::Vector3d>>("q"); }),
+            "t.yaml:2:16: q[1]: expected a list of 3 numbers, found 2");
+  EXPECT_EQ(error_of([&] { doc.root().required<std::vector<Eigen::Vector3d>>("r"); }),
+            "t.yaml:3:4: r: expected a list of [x, y, z] points");
+}
+
+TEST(Config, FilesNamedInAConfigAreRelativeToItsDirectoryUnlessAbsolute) {
+  EXPECT_EQ(resolve_path("scenarios", "meshes/a.obj"), "scenarios/meshes/a.obj");
+  EXPECT_EQ(resolve_path("scenarios", "/abs/a.obj"), "/abs/a.obj");
+  EXPECT_EQ(resolve_path("", "a.obj"), "a.obj");
+  EXPECT_EQ(resolve_path("scenarios", ""), "");
+}
+
 TEST(Config, MissingFieldNamesFileLineAndDottedField) {
   const auto doc = load_string("uplink:\n  jitter_s: 0.1\n", "links/x.yaml");
   EXPECT_EQ(error_of([&] { doc.root()["uplink"].required<double>("delay_s"); }),
