@@ -17,14 +17,20 @@ Vector3 random_vector(std::mt19937& rng, double scale) {
   return scale * Vector3(u(rng), u(rng), u(rng));
 }
 
+// A twist turning by `angle` about a random axis, with a random v of components up to v_max.
+Twist random_twist(std::mt19937& rng, double angle, double v_max) {
+  Twist xi;
+  xi.omega = angle * random_vector(rng, 1.0).normalized();
+  xi.v = random_vector(rng, v_max);
+  return xi;
+}
+
 // Angles from 1e-9 rad (the series branch of V^-1) through 1e-3 (where it switches) to 3 rad.
 TEST(ScrewMotion, LogThenExpGivesBackThePoseAtEverySize) {
   std::mt19937 rng(5);
   for (const double angle : {0.0, 1e-9, 1e-6, 9.9e-4, 1.01e-3, 0.1, 1.0, 2.5, 3.1}) {
     for (int k = 0; k < 50; ++k) {
-      Twist xi;
-      xi.omega = angle * random_vector(rng, 1.0).normalized();
-      xi.v = random_vector(rng, 0.5);
+      const Twist xi = random_twist(rng, angle, 0.5);
       const Pose X = exp_se3(xi, 1.0);
       const Twist back = log_se3(X);
       // 1e-12: a few ulps of the 0.5 m translations and the rotation's round-off.
@@ -61,9 +67,7 @@ TEST(ScrewMotion, TheChordBoundCoversEveryPointsScrewPathAndIsTightForSmallRotat
   std::mt19937 rng(13);
   for (const double angle : {0.0, 1e-9, 1e-4, 1e-2, 0.3, 1.0, 1.5, 1.6, 2.5, 3.1}) {
     for (int k = 0; k < 50; ++k) {
-      Twist xi;
-      xi.omega = angle * random_vector(rng, 1.0).normalized();
-      xi.v = random_vector(rng, 0.1);
+      const Twist xi = random_twist(rng, angle, 0.1);
       const Pose X = exp_se3(xi, 1.0);
       const ChordBound b = chord_bound(X);
       const Vector3 c = random_vector(rng, 0.3);
