@@ -35,11 +35,12 @@ double v_inverse_coefficient(double th) {
   return (1.0 - th * std::sin(th) / (2.0 * (1.0 - std::cos(th)))) / t2;
 }
 
-// The rotation vector of an exact rotation (the world's poses are orthonormalised on entry) from
-// its skew part (2 sin(angle) axis) and trace (1 + 2 cos(angle)) with one atan2: this runs for
-// every frame every step, and Eigen's AngleAxis (geometry::rotation_vector) goes through a
-// quaternion (a sqrt, a division, a norm and the atan2), twice the cost. Near pi the skew part
-// vanishes with the axis in it: the quaternion path there (cos < -0.9, angle > 2.69 rad).
+// The rotation vector of a rotation from its skew part (2 sin(angle) axis) and trace
+// (1 + 2 cos(angle)) with one atan2: the world step takes it for the frames it interpolates,
+// and Eigen's AngleAxis (geometry::rotation_vector) goes through a quaternion (a sqrt, a
+// division, a norm and the atan2), twice the cost. Near pi the skew part vanishes with the axis
+// in it: the quaternion path there (cos < -0.9, angle > 2.69 rad). A rotation that drifted from
+// orthonormal by e gives an angle off by ~e either way.
 Vector3 rotation_vector_of_rotation(const Matrix3& R) {
   const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
   const double c = 0.5 * (R.trace() - 1.0);
@@ -52,7 +53,7 @@ Vector3 rotation_vector_of_rotation(const Matrix3& R) {
 Twist log_se3(const Pose& X) {
   Twist xi;
   xi.omega = rotation_vector_of_rotation(X.linear());
-  // v = V^-1 t, applied directly (this runs for every frame every world step).
+  // v = V^-1 t, applied directly (no matrix built).
   const Vector3& t = X.translation();
   const Vector3 wt = xi.omega.cross(t);
   xi.v = t - 0.5 * wt + v_inverse_coefficient(xi.omega.norm()) * xi.omega.cross(wt);
@@ -79,7 +80,7 @@ double motion_bound(const Twist& xi, const Vector3& c, double r) {
 ChordBound chord_bound(const Pose& X) {
   constexpr double kPi = 3.14159265358979323846;
   ChordBound b;
-  b.X = X;
+  b.X_F0F1 = X;
   const Matrix3& R = X.linear();
   const double cos_angle = 0.5 * (R.trace() - 1.0);
   if (!(cos_angle > 0.0)) {  // beyond pi/2 (never within a haptic step): the bounds for any angle
@@ -101,7 +102,7 @@ ChordBound chord_bound(const Pose& X) {
 
 double motion_bound(const ChordBound& b, const Vector3& c, double r) {
   // A point p within r of c: |X p - p| <= |X c - c| + |R - I| r, and |R - I| = 2 sin(angle/2) <= angle.
-  return b.k * ((b.X * c - c).norm() + b.angle_rad * r);
+  return b.k * ((b.X_F0F1 * c - c).norm() + b.angle_rad * r);
 }
 
 }  // namespace teleprog::world

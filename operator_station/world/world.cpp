@@ -573,7 +573,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     }
   }
   for (std::size_t k = 0; k < nf; ++k) {
-    if (frame_needed_[k]) twists_[k] = log_se3(motions_[k].X);
+    if (frame_needed_[k]) twists_[k] = log_se3(motions_[k].X_F0F1);
   }
   auto configure = [&](double s) {
     for (std::size_t k = 0; k < nf; ++k) {
@@ -783,7 +783,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       frames_[k].X_WF = X1_[k];
       continue;
     }
-    if (!frame_needed_[k]) twists_[k] = log_se3(motions_[k].X);
+    if (!frame_needed_[k]) twists_[k] = log_se3(motions_[k].X_F0F1);
     frames_[k].X_WF = X0_[k] * exp_se3(twists_[k], s_lo);
   }
   add_travel(s_lo);

@@ -217,7 +217,9 @@ class World {
   bool state_now_valid_ = false;
 
   // scratch (kept to avoid allocation in step)
-  std::vector<Twist> twists_;         // per frame: log of this step's motion (where needed)
+  // Per frame: log of this step's motion, computed for frame_needed_ frames (and for all when
+  // the step stops short); the others still hold an earlier step's.
+  std::vector<Twist> twists_;
   std::vector<ChordBound> motions_;  // per frame: this step's motion, for the motion bounds
   std::vector<Pose> X0_, X1_, Xs_;
   std::vector<UnitState> s_lo_, s_try_, s_hi_;
@@ -240,7 +242,7 @@ class World {
     bool operator>(const Parked& o) const { return key > o.key; }
   };
   std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
-  std::vector<double> heap_min_;  // per handle: the smallest key of its heap (+inf when empty)
+  std::vector<double> heap_min_;  // per handle: its heap's smallest key [m of travel] (+inf when empty)
   // Size at which a heap is cleared of stale entries (those of a pair since woken through its
   // other piece's heap: a piece that never moves would otherwise keep them for ever).
   std::vector<std::size_t> heap_compact_at_;

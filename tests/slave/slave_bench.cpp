@@ -129,13 +129,14 @@ void run(benchmark::State& state, std::unique_ptr<VirtualSlave> (*make)(Pose*), 
     Pose E0_again;
     const auto again = make(&E0_again);
     again->record_queries(true);
-    test::StepTimings::Pass p;
+    test::StepTimings::Pass p = timings.new_pass();
     for (long long k = 0; k < i; ++k) {
       const Pose cmd = command(E0_again, k, press_m);
       const auto t0 = Clock::now();
-      benchmark::DoNotOptimize(again->step(cmd).fraction);
+      const slave::SlaveResult& r = again->step(cmd);
       const auto t1 = Clock::now();
-      p.add_step(test::micros(t0, t1), again->world().distance_engine(), again->last_queries());
+      p.add_step(test::micros(t0, t1), again->world().distance_engine(), again->last_queries(),
+                 r.status == SlaveStatus::stopped_at_contact);
     }
     timings.add_pass(std::move(p));
   }
@@ -207,13 +208,14 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   }
   for (int pass = 1; pass < kPasses; ++pass) {
     WorldB again = make_world_b();
-    test::StepTimings::Pass p;
+    test::StepTimings::Pass p = timings.new_pass();
     for (long long k = 0; k < i; ++k) {
       const auto& c = again.commands[static_cast<std::size_t>(k % 2)];
       const auto t0 = Clock::now();
-      benchmark::DoNotOptimize(again.world->step(c.first, c.second).fraction);
+      const StepResult& r = again.world->step(c.first, c.second);
       const auto t1 = Clock::now();
-      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries());
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries(),
+                 r.status == StepStatus::stopped_at_contact);
     }
     timings.add_pass(std::move(p));
   }

@@ -62,7 +62,8 @@ TEST(ScrewMotion, NoPointOfAPieceTravelsFartherThanTheMotionBound) {
 
 // The log-free bound: never below any point's screw path |v + omega x p| (constant speed in s),
 // for rotations from 1e-9 rad to nearly pi; and, for a haptic step's small rotations, no looser
-// than the twist's bound by more than the k - 1 ~ angle^2 / 20 it allows.
+// than the twist's bound by more than k - 1 (at most angle^2 / 20 here, with the angle's upper
+// bound; the test allows twice that).
 TEST(ScrewMotion, TheChordBoundCoversEveryPointsScrewPathAndIsTightForSmallRotations) {
   std::mt19937 rng(13);
   for (const double angle : {0.0, 1e-9, 1e-4, 1e-2, 0.3, 1.0, 1.5, 1.6, 2.5, 3.1}) {

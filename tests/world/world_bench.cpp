@@ -112,13 +112,14 @@ void run(benchmark::State& state, Bench (*make)(), bool move_links, double press
   for (int pass = 1; pass < kPasses; ++pass) {
     Bench again = make();
     again.world->record_queries(true);
-    test::StepTimings::Pass p;
+    test::StepTimings::Pass p = timings.new_pass();
     for (long long k = 0; k < i; ++k) {
       command(again, k, move_links, press_m, &cmd, &link_cmd);
       const auto t0 = Clock::now();
-      benchmark::DoNotOptimize(again.world->step(cmd, link_cmd).fraction);
+      const StepResult& r = again.world->step(cmd, link_cmd);
       const auto t1 = Clock::now();
-      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries());
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries(),
+                 r.status == StepStatus::stopped_at_contact);
     }
     timings.add_pass(std::move(p));
   }
