@@ -485,13 +485,12 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   result_.realigned = false;
   result_.penetration = false;
   const std::size_t nf = frames_.size();
-  bool valid = geometry::is_finite(X_WE_cmd) && X_WF_cmd.size() < nf;
-  for (const auto& X : X_WF_cmd) valid = valid && geometry::is_finite(X);
-  if (!valid) {
+  auto reject = [&]() -> const StepResult& {  // nothing has moved
     evaluate();
     result_.status = StepStatus::invalid_command;
     return result_;
-  }
+  };
+  if (X_WF_cmd.size() >= nf) return reject();
   X0_.resize(nf);
   X1_.resize(nf);
   Xs_.resize(nf);
@@ -500,11 +499,12 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   for (std::size_t k = 0; k < nf; ++k) {
     X0_[k] = frames_[k].X_WF;
     X1_[k] = k == 0 ? X_WE_cmd : (k - 1 < X_WF_cmd.size() ? X_WF_cmd[k - 1] : X0_[k]);
+    // One pass over the rotation finds both drift and non-finite entries: a NaN or an infinity
+    // (or entries so large that R^T R overflows) makes the error's sum NaN or infinite.
+    const geometry::Matrix3 E = X1_[k].linear().transpose() * X1_[k].linear() - geometry::Matrix3::Identity();
+    if (!std::isfinite(E.sum()) || !X1_[k].translation().allFinite()) return reject();
     // Re-orthonormalise only a rotation that drifted (the SVD costs ~1 us per frame).
-    if ((X1_[k].linear().transpose() * X1_[k].linear() - geometry::Matrix3::Identity())
-            .lpNorm<Eigen::Infinity>() > 1e-12) {
-      X1_[k].linear() = geometry::orthonormalize(X1_[k].linear());
-    }
+    if (E.lpNorm<Eigen::Infinity>() > 1e-12) X1_[k].linear() = geometry::orthonormalize(X1_[k].linear());
     // The motion bounds need no log; the twists (screw interpolation) are taken only for the
     // frames that near pairs ride on, and for the others only when the step stops short.
     motions_[k] = chord_bound(X0_[k].inverse() * X1_[k]);
@@ -809,8 +809,10 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       result_.blocking_2 = bodies_[units_[blocking].env_body].name;
     }
   }
-  for (std::size_t k = 0; k < nf; ++k) Xs_[k] = frames_[k].X_WF;
-  collect_contacts(Xs_, state_now_);
+  if (s_lo < 1.0) {
+    for (std::size_t k = 0; k < nf; ++k) Xs_[k] = frames_[k].X_WF;
+  }
+  collect_contacts(s_lo >= 1.0 ? X1_ : Xs_, state_now_);  // the frames' poses now
 
   // §5.5 realignment of the held object's upgraded contacts.
   if (params_.realign && held_body_ >= 0) {

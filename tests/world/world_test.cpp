@@ -204,6 +204,13 @@ TEST(WorldStep, NonFiniteCommandsAreRejectedWithoutMotion) {
   bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(w.step(bad).status, StepStatus::invalid_command);
   EXPECT_TRUE(w.X_WE().isApprox(make({0, 0, 0.2}), 0.0));
+  // In the rotation too (a NaN, an infinity, or entries whose R^T R overflows).
+  for (const double entry : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e200}) {
+    Pose turned = make({0, 0, 0.2});
+    turned.linear()(1, 2) = entry;
+    EXPECT_EQ(w.step(turned).status, StepStatus::invalid_command) << entry;
+    EXPECT_TRUE(w.X_WE().isApprox(make({0, 0, 0.2}), 0.0)) << entry;
+  }
 }
 
 TEST(WorldSeparate, AHeldBlockPlacedSlightlyIntoTheTableIsMovedUpJustOutOfIt) {
