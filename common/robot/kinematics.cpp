@@ -365,12 +365,27 @@ std::optional<Joints> configuration_within_limits(const RobotModel& model, const
   return std::nullopt;
 }
 
+namespace {
+geometry::Pose flange_down_at(const geometry::Vector3& p_W) {
+  return geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
+}
+}  // namespace
+
 Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W) {
-  const geometry::Pose X_W6 =
-      geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(), p_W);
+  const geometry::Pose X_W6 = flange_down_at(p_W);
   if (const auto q = configuration_within_limits(model, X_W6)) return *q;
   throw std::invalid_argument("no joint configuration within limits puts the flange down at " +
                               geometry::to_string(X_W6));
+}
+
+geometry::Vector3 default_start_p_BoFo_B() { return geometry::Vector3(0.65, -0.15, 0.30); }
+
+geometry::Pose default_start_X_W6(const RobotModel& model) {
+  return flange_down_at(model.X_WB * default_start_p_BoFo_B());
+}
+
+Joints default_start_configuration(const RobotModel& model) {
+  return flange_down_configuration(model, model.X_WB * default_start_p_BoFo_B());
 }
 
 }  // namespace teleprog::robot

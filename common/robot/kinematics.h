@@ -122,6 +122,15 @@ std::optional<Joints> configuration_within_limits(const RobotModel& model, const
 /// @throws std::invalid_argument naming the pose when no branch reaches it within the limits.
 Joints flange_down_configuration(const RobotModel& model, const geometry::Vector3& p_W);
 
+/// Where the flange origin starts, in the base frame, when a scenario gives no
+/// initial_configuration: in front of the robot, clear of a table top at the base height. The
+/// workcell's default start and the station's model of it.
+geometry::Vector3 default_start_p_BoFo_B();
+/// The flange pointing down (R_W6 = diag(1, -1, -1)) at X_WB * default_start_p_BoFo_B(), in W.
+geometry::Pose default_start_X_W6(const RobotModel& model);
+/// flange_down_configuration at default_start_X_W6. @throws std::invalid_argument as it does.
+Joints default_start_configuration(const RobotModel& model);
+
 /// Point whose velocity the Jacobian maps.
 enum class JacobianPoint { kFlange, kTool };
 

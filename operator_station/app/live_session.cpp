@@ -95,7 +95,7 @@ world::Scene scene_of(const scenario::Scenario& s) {
 robot::Joints start_configuration(const scenario::Scenario& s) {
   const auto& model = s.robot.model;
   if (s.robot.initial_given) return s.robot.q0;
-  return robot::flange_down_configuration(model, model.X_WB * Vector3(0.65, -0.15, 0.30));
+  return robot::default_start_configuration(model);
 }
 
 }  // namespace
@@ -103,8 +103,7 @@ robot::Joints start_configuration(const scenario::Scenario& s) {
 geometry::Pose LiveSession::initial_X_WE(const scenario::Scenario& s) {
   const auto& model = s.robot.model;
   if (s.robot.initial_given) return model.X_WB * robot::flange_pose(model, s.robot.q0);
-  return geometry::make_pose(Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix(),
-                             model.X_WB * Vector3(0.65, -0.15, 0.30));
+  return robot::default_start_X_W6(model);
 }
 
 world::Object LiveSession::tool_object(double opening_m, const geometry::Pose& X_WE) {

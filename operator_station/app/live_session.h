@@ -116,8 +116,7 @@ class LiveSession {
   const std::vector<cmdgen::GeneratedStream>& streams() const { return streams_; }
 
   /// The workcell runner's start pose of E in W: X_WB * flange_pose(q0) when the robot section
-  /// gives initial_configuration, else the flange pointing down (R = diag(1, -1, -1)) at
-  /// X_WB * (0.65, -0.15, 0.30), as remote_workcell/app/workcell_runner.cpp.
+  /// gives initial_configuration, else robot::default_start_X_W6 (the runner's default).
   static geometry::Pose initial_X_WE(const scenario::Scenario& scenario);
   /// The tool for a gripper opening [m]: its shape is the fingers' bounding box (contact
   /// features), its pieces the two fingers (distances), so an object fits between them.

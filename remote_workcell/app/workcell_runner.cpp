@@ -85,8 +85,7 @@ WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::
   for (const auto& o : scenario_.true_objects()) objects.push_back(sim::sim_object(o));
   const sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
   // Default start: flange down in front of the robot, clear of a table top at the base height.
-  const robot::Joints q0 = options_.q0 ? *options_.q0
-                                       : robot::flange_down_configuration(model_, model_.X_WB * geometry::Vector3(0.65, -0.15, 0.30));
+  const robot::Joints q0 = options_.q0 ? *options_.q0 : robot::default_start_configuration(model_);
   sim_ = std::make_unique<sim::WorkcellSim>(model_, objects, sim_opts, q0);
   controller_ = std::make_unique<control::HybridController>(sim_->dynamic_model(),
                                                             controller_params(scenario_.workcell, sim_opts));

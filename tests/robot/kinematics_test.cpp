@@ -1,4 +1,5 @@
 #include "common/robot/kinematics.h"
+#include "common/robot/limits.h"
 
 #include "tests/robot/test_model.h"
 
@@ -59,6 +60,18 @@ double max_wrapped_difference(const Joints& a, const Joints& b) {
   double worst = 0.0;
   for (int j = 0; j < 6; ++j) worst = std::max(worst, std::abs(wrap_to_pi(a(j) - b(j))));
   return worst;
+}
+
+// The default start the workcell and the station share: within the limits, and its flange where
+// default_start_X_W6 says (1e-9: IK round-off), for a base placed away from W's origin too.
+TEST(DefaultStart, PutsTheFlangeDownAtTheDefaultPointWithinTheLimits) {
+  robot::RobotModel m = puma();
+  m.X_WB.translation() = Vector3(0.2, -0.1, 0.75);
+  const robot::Joints q = robot::default_start_configuration(m);
+  EXPECT_FALSE(robot::check_joint_limits(m, q, 0.0).has_value());
+  const Pose X_W6 = m.X_WB * robot::flange_pose(m, q);
+  EXPECT_LT((X_W6.matrix() - robot::default_start_X_W6(m).matrix()).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_TRUE(X_W6.translation().isApprox(m.X_WB * robot::default_start_p_BoFo_B(), 1e-9));
 }
 
 TEST(ForwardKinematics, QzPutsTheFlangeAtA2PlusA3MinusD3D1PlusD4WithIdentityRotation) {
