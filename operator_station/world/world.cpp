@@ -376,6 +376,14 @@ const StepResult& World::evaluate() {
   return finish_evaluation();
 }
 
+void World::reset_result() {
+  result_.status = StepStatus::ok;
+  result_.blocking_1.clear();
+  result_.blocking_2.clear();
+  result_.realigned = false;
+  result_.penetration = false;
+}
+
 const StepResult& World::finish_evaluation() {
   evaluate_units(X0_, state_now_, true);
   state_now_valid_ = true;
@@ -383,11 +391,7 @@ const StepResult& World::finish_evaluation() {
     thresholds_[i] = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
     near_[i] = state_now_[i].exact;
   }
-  result_.status = StepStatus::ok;
-  result_.blocking_1.clear();
-  result_.blocking_2.clear();
-  result_.realigned = false;
-  result_.penetration = false;
+  reset_result();
   collect_contacts(X0_, state_now_);
   return finish(0.0);
 }
@@ -479,11 +483,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   if (units_dirty_) rebuild_units();
   queries_ = 0;
   last_queries_.clear();
-  result_.status = StepStatus::ok;
-  result_.blocking_1.clear();
-  result_.blocking_2.clear();
-  result_.realigned = false;
-  result_.penetration = false;
+  reset_result();
   const std::size_t nf = frames_.size();
   auto reject = [&]() -> const StepResult& {  // nothing has moved
     evaluate();

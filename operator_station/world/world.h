@@ -194,6 +194,7 @@ class World {
   void compute_piece_bounds();  // from motions_
   void add_travel(double fraction);  // of this step's piece bounds, to the pieces' travel
   const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
+  void reset_result();  // status ok, no blocking pair, not realigned, no penetration
   void park(int unit);
   void wake_parked();
   Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;
