@@ -75,8 +75,8 @@ double DistanceEngine::bare_fcl_distance(int a, const Pose& X_WA, int b, const P
   return result.min_distance;
 }
 
-PairDistance DistanceEngine::distance(int a, const Pose& X_WA, int b, const Pose& X_WB,
-                                      GjkWarmStart* warm) const {
+PairDistance DistanceEngine::distance(int a, const Pose& X_WA, int b, const Pose& X_WB, GjkWarmStart* warm,
+                                      double exact_below_m) const {
   ++stats_.calls;
   const Polyhedron& A = *impl_->entries[a].shape;
   const Polyhedron& B = *impl_->entries[b].shape;
@@ -103,11 +103,20 @@ PairDistance DistanceEngine::distance(int a, const Pose& X_WA, int b, const Pose
         }
         return out;
       }
-      if (warm) {  // seed our GJK with FCL's direction
+      if (warm) {  // seed our GJK (now or at the next call) with FCL's direction
         warm->direction_W = ab;
         warm->support_A = ia;
         warm->support_B = ib;
         warm->valid = true;
+      }
+      if (lb > exact_below_m) {  // the caller needs no more than the certified bound
+        out.distance_m = ub;
+        out.lower_bound_m = lb;
+        out.p_A_W = pa;
+        out.p_B_W = pb;
+        out.bound_only = true;
+        ++stats_.bound_only;
+        return out;
       }
     }
     out.refined = true;

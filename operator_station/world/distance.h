@@ -10,6 +10,7 @@
 #include "operator_station/world/gjk.h"
 #include "operator_station/world/polyhedron.h"
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct PairDistance {
   Vector3 p_A_W = Vector3::Zero();  ///< nearest point on A, world frame
   Vector3 p_B_W = Vector3::Zero();  ///< nearest point on B, world frame
   bool refined = false;             ///< FCL's answer was not certified and GJK replaced it
+  /// Only lower_bound_m is certified: FCL's answer was not, but its certified lower bound exceeds
+  /// the caller's exact_below_m, so it was not refined (distance_m and the points are FCL's).
+  bool bound_only = false;
 };
 
 class DistanceEngine {
@@ -45,8 +49,13 @@ class DistanceEngine {
 
   /// Certified distance between shapes a (pose X_WA) and b (pose X_WB). `warm` (may be null) is
   /// the per-pair warm start, updated. No allocation.
-  PairDistance distance(int a, const Pose& X_WA, int b, const Pose& X_WB,
-                        GjkWarmStart* warm) const;
+  ///
+  /// exact_below_m [m]: a caller that needs the exact distance only when it is at most this much
+  /// (a pair it will set aside when it is farther) gets a bound instead of a refinement when
+  /// FCL's answer is not certified but its certified lower bound already exceeds it (see
+  /// PairDistance::bound_only). The refinement is our GJK, ~1-5 us on 500-vertex pieces.
+  PairDistance distance(int a, const Pose& X_WA, int b, const Pose& X_WB, GjkWarmStart* warm,
+                        double exact_below_m = std::numeric_limits<double>::infinity()) const;
 
   /// The bare FCL call the engine makes (fcl::distance with nearest points, libccd), no
   /// certification: for benchmarks that compare against plain FCL. Returns FCL's distance.
@@ -58,6 +67,7 @@ class DistanceEngine {
     long long calls = 0;
     long long refined = 0;
     long long refine_iterations = 0;  ///< GJK iterations of the refinements, summed
+    long long bound_only = 0;         ///< answers not refined: bound_only (exact_below_m)
   };
   const Stats& stats() const { return stats_; }
 

@@ -327,7 +327,8 @@ Pose World::body_pose(int body) const {
 
 // Evaluates units at the configuration X_WF: all of them (`all`, with a sphere cull against the
 // motion bound) or only the near ones.
-void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all) {
+void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all,
+                           bool far_as_bound) {
   const double margin = params_.contact_tolerance_m + 1e-9;
   for (const std::size_t i : active_) {
     if (!all && !near_[i]) continue;
@@ -337,20 +338,27 @@ void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>
     const Polyhedron& A = engine_.shape(u.moving_shape);
     const Polyhedron& B = engine_.shape(u.env_shape);
     UnitState& st = out[i];
+    const double reach = (u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m) + bounds_[i] + margin;
     if (all) {
-      const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
       const double lb = (XA * A.sphere_center_O() - XB * B.sphere_center_O()).norm() -
                         A.sphere_radius_m() - B.sphere_radius_m();
-      if (lb > eps + bounds_[i] + margin) {
+      if (lb > reach) {
         st.exact = false;
         st.lb = lb;
         st.overlapping = false;
         continue;
       }
     }
-    const PairDistance pd = engine_.distance(u.moving_shape, XA, u.env_shape, XB, &u.warm);
+    const PairDistance pd = engine_.distance(u.moving_shape, XA, u.env_shape, XB, &u.warm,
+                                             far_as_bound ? reach : kInf);
     ++queries_;
     if (record_queries_) last_queries_.push_back({u.moving_shape, u.env_shape, XA, XB});
+    if (pd.bound_only) {  // as if culled, with FCL's certified bound
+      st.exact = false;
+      st.lb = pd.lower_bound_m;
+      st.overlapping = false;
+      continue;
+    }
     st.exact = true;
     st.d = pd.distance_m;
     st.lb = pd.lower_bound_m;
@@ -529,7 +537,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   // Start state: reuse the previous step's end state (warm start) and evaluate only the pairs
   // whose certified lower bound no longer rules out contact within this step's motion.
   if (!state_now_valid_) {
-    evaluate_units(X0_, state_now_, true);
+    evaluate_units(X0_, state_now_, true, true);
   } else {
     bool missing = false;
     for (const std::size_t i : active_) {
@@ -550,7 +558,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
       }
       missing = missing || near_[i];
     }
-    if (missing) evaluate_units(X0_, state_now_, false);
+    if (missing) evaluate_units(X0_, state_now_, false, true);
   }
   bool penetration_at_start = false;
   for (const std::size_t i : active_) {

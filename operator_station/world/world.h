@@ -198,7 +198,11 @@ class World {
   void park(int unit);
   void wake_parked();
   Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;
-  void evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all);
+  // all: every active unit (sphere cull first), else the near ones. far_as_bound: a unit whose
+  // certified lower bound rules out contact within this step (the cull's test) may come back as
+  // that bound (not exact), unrefined: the step sets such units aside.
+  void evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all,
+                      bool far_as_bound = false);
   void collect_contacts(const std::vector<Pose>& X_WF, const std::vector<UnitState>& state);
   const StepResult& finish(double fraction);
 

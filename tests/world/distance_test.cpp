@@ -4,6 +4,7 @@
 #include "operator_station/world/gjk.h"
 #include "test_shapes.h"
 
+
 #include <gtest/gtest.h>
 
 namespace teleprog::world {
@@ -94,6 +95,44 @@ TEST(Distance, WarmStartGivesTheSameAnswerAsAColdStartAlongAMotion) {
     const PairDistance c = engine.distance(a, Pose::Identity(), b, XB, nullptr);
     EXPECT_NEAR(w.distance_m, c.distance_m, kTol);
   }
+}
+
+TEST(Distance, AFarPairBeyondTheCallersReachGetsItsCertifiedBoundInsteadOfARefinement) {
+  // Two 12-sided link prisms about 1 cm apart, as the real-PUMA benchmark has them: FCL's answer
+  // misses the 1e-10 m certificate there by ~1e-9 m. A caller that only needs to know the pair
+  // is beyond exact_below_m gets the certified bound, unrefined; one that asks for more, on the
+  // same pair, gets the refined distance as before. B turns about its axis in small steps so
+  // that the case does not hang on one pose.
+  const test::PrismPair pair = test::link_prisms_about_1cm_apart();
+  const Polyhedron &A = pair.A, &B = pair.B;
+  const Pose &XA = pair.X_WA, &XB0 = pair.X_WB;
+  DistanceEngine engine;
+  const int a = engine.add_shape(A), b = engine.add_shape(B);
+  int bounds_only = 0;
+  for (int k = -10; k <= 10; ++k) {
+    const Pose XB = XB0 * Pose(Eigen::AngleAxisd(1e-3 * k, Vector3::UnitY()));
+    const ExactDistance ref = exact_convex_distance(A, XA, B, XB);
+    ASSERT_FALSE(ref.overlapping);
+    const double reach_m = 0.5 * ref.distance_m;  // the caller needs exact distances below this
+    const PairDistance far = engine.distance(a, XA, b, XB, nullptr, reach_m);
+    const PairDistance full = engine.distance(a, XA, b, XB, nullptr);
+    EXPECT_FALSE(full.bound_only);
+    EXPECT_NEAR(full.distance_m, ref.distance_m, kTol) << "step " << k;
+    EXPECT_LE(far.lower_bound_m, ref.distance_m + 1e-12) << "step " << k;
+    if (far.bound_only) {
+      ++bounds_only;
+      EXPECT_GT(far.lower_bound_m, reach_m) << "step " << k;
+      EXPECT_TRUE(full.refined) << "step " << k;  // only an uncertified answer is set aside
+    } else {
+      EXPECT_NEAR(far.distance_m, ref.distance_m, kTol) << "step " << k;
+    }
+    // Beyond the true distance nothing can be set aside: the answer is exact.
+    const PairDistance near = engine.distance(a, XA, b, XB, nullptr, ref.distance_m);
+    EXPECT_FALSE(near.bound_only) << "step " << k;
+    EXPECT_NEAR(near.distance_m, ref.distance_m, kTol) << "step " << k;
+  }
+  EXPECT_GT(bounds_only, 0);  // the case must be exercised
+  EXPECT_EQ(engine.stats().bound_only, bounds_only);
 }
 
 TEST(Distance, FclNearestPointsAreInTheWorldFrame) {

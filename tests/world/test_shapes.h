@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
@@ -181,6 +182,43 @@ inline Polyhedron random_convex(std::mt19937& rng, int n, double size) {
     pts.push_back(p.normalized().cwiseProduct(axes));
   }
   return Polyhedron::convex_hull(pts);
+}
+
+// A regular n-gon prism: radius r about the axis through c along `axis` (0 x, 1 y, 2 z), one vertex
+// at angle 0 of the other two coordinates, spanning [lo, hi] along the axis (PUMA link shapes).
+inline Polyhedron prism(int n, double r, const Vector3& c, int axis, double lo, double hi) {
+  std::vector<Vector3> pts;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  for (int k = 0; k < n; ++k) {
+    for (const double h : {lo, hi}) {
+      Vector3 p = c;
+      p[u] += r * std::cos(2 * M_PI * k / n);
+      p[v] += r * std::sin(2 * M_PI * k / n);
+      p[axis] = h;
+      pts.push_back(p);
+    }
+  }
+  return Polyhedron::convex_hull(pts);
+}
+
+struct PrismPair {
+  Polyhedron A, B;
+  Pose X_WA, X_WB;
+};
+
+// Two 12-sided PUMA link prisms (an upright one and one across it) about 1 cm apart, at a pose
+// taken from the real-PUMA benchmark: FCL's libccd answer misses the engine's 1e-10 m
+// certificate there by ~1e-9 m.
+inline PrismPair link_prisms_about_1cm_apart() {
+  PrismPair p{prism(12, 0.08505, Vector3::Zero(), 2, 0.0, 0.42183),
+              prism(12, 0.08, Vector3(-0.0203, 0, 0), 1, -0.055, 0.055), make({-0.5, 0.15, 0.11131945608164211}),
+              Pose::Identity()};
+  p.X_WB.linear() << -0.13962329351577685, 1.9996101304723117e-05, 0.990204693741634,  //
+      2.8120371352571525e-06, 0.9999999998000777, -1.9797396980959119e-05,             //
+      -0.99020469393954091, 2.031460081422065e-08, -0.13962329354409286;
+  p.X_WB.linear() = geometry::orthonormalize(p.X_WB.linear());
+  p.X_WB.translation() << -0.42757036766120354, -5.1451483471240662e-05, 0.33785879423175247;
+  return p;
 }
 
 inline Pose random_pose(std::mt19937& rng, double extent) {
