@@ -223,6 +223,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   state.counters["steps_stopped"] = static_cast<double>(stopped);
   state.counters["steps_refused"] = static_cast<double>(refused);
   state.counters["refined_calls"] = static_cast<double>(engine.stats().refined);
+  state.counters["bound_only_calls"] = static_cast<double>(engine.stats().bound_only);
   state.counters["refine_iterations_per_call"] =
       static_cast<double>(engine.stats().refine_iterations) / std::max<long long>(1, engine.stats().refined);
   state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());
