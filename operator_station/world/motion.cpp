@@ -63,10 +63,25 @@ Twist log_se3(const Pose& X) {
 Pose exp_se3(const Twist& xi, double s) {
   const Vector3 w = xi.omega * s;
   const double th = w.norm();
-  Pose X = Pose::Identity();
-  if (th > 0) X.linear() = Eigen::AngleAxisd(th, w / th).toRotationMatrix();
   double A = 0, B = 0;
   v_coefficients(th, &A, &B);
+  // Rodrigues, R = I + (sin th / th) W + A W^2 with W = [w]x, from the same series as V below
+  // 0.1 rad (no sincos: the world step interpolates every frame with this), closed form above.
+  const double t2 = th * th;
+  const double sinc = th < kSeriesAngle ? 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)))
+                                        : std::sin(th) / th;
+  // W^2 = w w^T - th^2 I: R = (1 - A th^2) I + sinc W + A w w^T.
+  Matrix3 R = A * (w * w.transpose());
+  R.diagonal().array() += 1.0 - A * t2;
+  const Vector3 sw = sinc * w;
+  R(0, 1) -= sw.z();
+  R(1, 0) += sw.z();
+  R(0, 2) += sw.y();
+  R(2, 0) -= sw.y();
+  R(1, 2) -= sw.x();
+  R(2, 1) += sw.x();
+  Pose X = Pose::Identity();
+  X.linear() = R;
   const Vector3 u = xi.v * s;
   const Vector3 wu = w.cross(u);
   X.translation() = u + A * wu + B * w.cross(wu);
