@@ -2,6 +2,7 @@
 // other, and motion_bound bounds how far points of a piece travel along the screw.
 #include "operator_station/world/motion.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -25,10 +26,11 @@ Twist random_twist(std::mt19937& rng, double angle, double v_max) {
   return xi;
 }
 
-// Angles from 1e-9 rad (the series branch of V^-1) through 1e-3 (where it switches) to 3 rad.
+// Angles from 1e-9 rad (the series branches of V, V^-1 and the rotation) through 0.1 (where they
+// switch to closed forms) to 3 rad.
 TEST(ScrewMotion, LogThenExpGivesBackThePoseAtEverySize) {
   std::mt19937 rng(5);
-  for (const double angle : {0.0, 1e-9, 1e-6, 9.9e-4, 1.01e-3, 0.1, 1.0, 2.5, 3.1}) {
+  for (const double angle : {0.0, 1e-9, 1e-6, 9.9e-4, 1.01e-3, 0.0999, 0.1, 0.1001, 1.0, 2.5, 3.1}) {
     for (int k = 0; k < 50; ++k) {
       const Twist xi = random_twist(rng, angle, 0.5);
       const Pose X = exp_se3(xi, 1.0);
@@ -38,6 +40,22 @@ TEST(ScrewMotion, LogThenExpGivesBackThePoseAtEverySize) {
       EXPECT_LT((back.v - xi.v).norm(), 1e-12) << angle;
       const Pose again = exp_se3(back, 1.0);
       EXPECT_LT((again.matrix() - X.matrix()).lpNorm<Eigen::Infinity>(), 1e-12) << angle;
+    }
+  }
+}
+
+TEST(ScrewMotion, ExpTurnsByEigensAngleAxisRotationOnBothSidesOfTheSeriesSwitch) {
+  std::mt19937 rng(11);
+  for (const double angle : {1e-9, 1e-4, 0.0999, 0.1, 0.1001, 1.0, 3.1}) {
+    for (int k = 0; k < 20; ++k) {
+      const Twist xi = random_twist(rng, angle, 0.5);
+      for (const double s : {0.3, 1.0}) {
+        const Eigen::Matrix3d R = exp_se3(xi, s).linear();
+        const Eigen::Matrix3d expected = Eigen::AngleAxisd(s * angle, xi.omega.normalized()).toRotationMatrix();
+        // 1e-15: a few ulps of unit entries (the series is exact to 1e-17 below 0.1 rad).
+        EXPECT_LT((R - expected).lpNorm<Eigen::Infinity>(), 1e-15) << angle << " s " << s;
+        EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).lpNorm<Eigen::Infinity>(), 1e-15) << angle;
+      }
     }
   }
 }
