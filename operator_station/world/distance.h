@@ -5,7 +5,8 @@
 // FCL's libccd distance can overestimate near contact (TOOLCHAIN.md). Every FCL answer is
 // therefore checked with support functions: the true distance lies in [lower_bound, distance].
 // When that gap exceeds Options::certify_tolerance_m (or FCL reports contact), our own GJK
-// (gjk.h), warm-started from FCL's direction, replaces the answer.
+// (gjk.h), warm-started from FCL's direction, replaces the answer, unless the caller only needs
+// to know that the pair is farther than its exact_below_m (then the certified bound is returned).
 
 #include "operator_station/world/gjk.h"
 #include "operator_station/world/polyhedron.h"
