@@ -912,7 +912,11 @@ const StepResult& World::finish(double fraction) {
   for (const std::size_t i : active_) {  // parked units are not exact
     const UnitState& st = state_now_[i];
     if (!st.exact) continue;
-    result_.min_distance_m = std::min(result_.min_distance_m, st.overlapping ? 0.0 : st.d);
+    // Over the pairs within the step's reach: a refused step ends before its far pairs are
+    // parked, and whether one of those is exact depends on FCL's certificate (exact_below_m).
+    if (near_[i] || st.overlapping) {
+      result_.min_distance_m = std::min(result_.min_distance_m, st.overlapping ? 0.0 : st.d);
+    }
     if (st.overlapping || st.d < thresholds_[i] - params_.penetration_tolerance_m) penetration = true;
   }
   result_.penetration = penetration;

@@ -50,7 +50,9 @@ struct StepResult {
   std::vector<Contact> contacts;      ///< wanted contacts after the step
   ConstraintSet constraints;          ///< Eq. 11, one per contact
   std::string blocking_1, blocking_2;  ///< the pair that limited t (moving body, environment)
-  double min_distance_m = 0;  ///< smallest certified distance over evaluated monitored pairs
+  /// Smallest certified distance [m] over the monitored pairs within the step's reach (after
+  /// evaluate or relocate: over the pairs evaluated exactly); infinity when there are none.
+  double min_distance_m = 0;
   bool penetration = false;   ///< a monitored pair is below epsilon - tolerance (never expected)
   bool realigned = false;     ///< §5.5 realignment adjusted the pose
   int distance_queries = 0;   ///< narrow-phase distance calls in this step

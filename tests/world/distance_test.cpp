@@ -4,7 +4,6 @@
 #include "operator_station/world/gjk.h"
 #include "test_shapes.h"
 
-
 #include <gtest/gtest.h>
 
 namespace teleprog::world {
@@ -101,8 +100,8 @@ TEST(Distance, AFarPairBeyondTheCallersReachGetsItsCertifiedBoundInsteadOfARefin
   // Two 12-sided link prisms about 1 cm apart, as the real-PUMA benchmark has them: FCL's answer
   // misses the 1e-10 m certificate there by ~1e-9 m. A caller that only needs to know the pair
   // is beyond exact_below_m gets the certified bound, unrefined; one that asks for more, on the
-  // same pair, gets the refined distance as before. B turns about its axis in small steps so
-  // that the case does not hang on one pose.
+  // same pair, gets the refined distance as before. B turns about a line parallel to its axis in
+  // small steps so that the case does not hang on one pose.
   const test::PrismPair pair = test::link_prisms_about_1cm_apart();
   const Polyhedron &A = pair.A, &B = pair.B;
   const Pose &XA = pair.X_WA, &XB0 = pair.X_WB;
@@ -127,7 +126,7 @@ TEST(Distance, AFarPairBeyondTheCallersReachGetsItsCertifiedBoundInsteadOfARefin
       EXPECT_NEAR(far.distance_m, ref.distance_m, kTol) << "step " << k;
     }
     // Beyond the true distance nothing can be set aside: the answer is exact.
-    const PairDistance near = engine.distance(a, XA, b, XB, nullptr, ref.distance_m);
+    const PairDistance near = engine.distance(a, XA, b, XB, nullptr, ref.distance_m + 1e-12);
     EXPECT_FALSE(near.bound_only) << "step " << k;
     EXPECT_NEAR(near.distance_m, ref.distance_m, kTol) << "step " << k;
   }

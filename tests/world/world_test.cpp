@@ -291,7 +291,7 @@ TEST(WorldStep, AFarPairIsNotQueriedUntilTheMotionCanReachItAndThenStopsExactlyA
 TEST(WorldStep, APairSetAsideWithAnUncertifiedFclAnswerStillStopsExactlyAtEpsilonLater) {
   // The link prisms about 1 cm apart, where FCL's answer misses its certificate: while the pair
   // is beyond the step's reach the world keeps FCL's certified bound and refines nothing; moved
-  // 1 mm a step along the nearest-point direction it then stops at epsilon as any pair does.
+  // 0.1 mm, then 1 mm a step along the nearest-point direction it stops at epsilon as any pair does.
   const test::PrismPair p = test::link_prisms_about_1cm_apart();
   Scene s;
   s.objects.push_back(test::object("post", p.A, p.X_WA));
@@ -300,16 +300,20 @@ TEST(WorldStep, APairSetAsideWithAnUncertifiedFclAnswerStillStopsExactlyAtEpsilo
   w.grasp("bar");
   w.set_monitoring({{"bar", "post"}}, {});
   const ExactDistance d0 = exact_convex_distance(p.B, p.X_WB, p.A, p.X_WA);
-  const Vector3 toward = (d0.p_B_W - d0.p_A_W).normalized();  // from the bar to the post
+  // From the bar to the post, in E (the bar's frame: displacements are expressed in E).
+  const Vector3 toward = p.X_WB.linear().transpose() * (d0.p_B_W - d0.p_A_W).normalized();
   const StepResult* r = &w.step(geometry::Displacement{1e-4 * toward, {0, 0, 0}});
   ASSERT_EQ(r->status, StepStatus::ok);
   EXPECT_EQ(w.distance_engine().stats().bound_only, 1);
   EXPECT_EQ(w.distance_engine().stats().refined, 0);
   int steps = 0;
-  for (; steps < 20 && r->status == StepStatus::ok; ++steps) r = &w.step(geometry::Displacement{1e-3 * toward, {0, 0, 0}});
+  for (; steps < 20 && r->status == StepStatus::ok; ++steps) {
+    r = &w.step(geometry::Displacement{1e-3 * toward, {0, 0, 0}});
+  }
   ASSERT_EQ(r->status, StepStatus::stopped_at_contact);
   const int bar = w.find_body("bar"), post = w.find_body("post");
-  const ExactDistance d1 = exact_convex_distance(w.body_shape(bar), w.body_pose(bar), w.body_shape(post), w.body_pose(post));
+  const ExactDistance d1 =
+      exact_convex_distance(w.body_shape(bar), w.body_pose(bar), w.body_shape(post), w.body_pose(post));
   EXPECT_NEAR(d1.distance_m, w.params().epsilon_m, kStopTol);
 }
 
