@@ -90,32 +90,21 @@ PairDistance DistanceEngine::distance(int a, const Pose& X_WA, int b, const Pose
       int ia = warm ? warm->support_A : 0, ib = warm ? warm->support_B : 0;
       const Vector3 n = ab / ub;
       const double lb = support_lower_bound(A, X_WA, B, X_WB, n, &ia, &ib);
-      if (ub - lb <= options_.certify_tolerance_m) {
-        out.distance_m = ub;
-        out.lower_bound_m = lb;
-        out.p_A_W = pa;
-        out.p_B_W = pb;
-        if (warm) {
-          warm->direction_W = ab;
-          warm->support_A = ia;
-          warm->support_B = ib;
-          warm->valid = true;
-        }
-        return out;
-      }
-      if (warm) {  // seed our GJK (now or at the next call) with FCL's direction
+      if (warm) {  // also seeds our GJK (below, or at the next call) with FCL's direction
         warm->direction_W = ab;
         warm->support_A = ia;
         warm->support_B = ib;
         warm->valid = true;
       }
-      if (lb > exact_below_m) {  // the caller needs no more than the certified bound
+      const bool certified = ub - lb <= options_.certify_tolerance_m;
+      // Not certified, but the caller needs no more than the certified bound: no refinement.
+      if (certified || lb > exact_below_m) {
         out.distance_m = ub;
         out.lower_bound_m = lb;
         out.p_A_W = pa;
         out.p_B_W = pb;
-        out.bound_only = true;
-        ++stats_.bound_only;
+        out.bound_only = !certified;
+        if (!certified) ++stats_.bound_only;
         return out;
       }
     }
