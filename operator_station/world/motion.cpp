@@ -35,6 +35,9 @@ double v_inverse_coefficient(double th) {
   return (1.0 - th * std::sin(th) / (2.0 * (1.0 - std::cos(th)))) / t2;
 }
 
+// The vector of R's skew part (R - R^T)/2, doubled: 2 sin(angle) axis.
+Vector3 twice_sin_axis(const Matrix3& R) { return Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)); }
+
 // The rotation vector of a rotation from its skew part (2 sin(angle) axis) and trace
 // (1 + 2 cos(angle)) with one atan2: the world step takes it for the frames it interpolates,
 // and Eigen's AngleAxis (geometry::rotation_vector) goes through a quaternion (a sqrt, a
@@ -42,7 +45,7 @@ double v_inverse_coefficient(double th) {
 // in it: the quaternion path there (cos < -0.9, angle > 2.69 rad). A rotation that drifted from
 // orthonormal by e gives an angle off by ~e either way.
 Vector3 rotation_vector_of_rotation(const Matrix3& R) {
-  const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const Vector3 w = twice_sin_axis(R);
   const double c = 0.5 * (R.trace() - 1.0);
   if (c < -0.9) return geometry::rotation_vector(R);
   const double two_sin = w.norm();
@@ -71,15 +74,8 @@ Pose exp_se3(const Twist& xi, double s) {
   const double sinc = th < kSeriesAngle ? 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)))
                                         : std::sin(th) / th;
   // W^2 = w w^T - th^2 I: R = (1 - A th^2) I + sinc W + A w w^T.
-  Matrix3 R = A * (w * w.transpose());
+  Matrix3 R = A * (w * w.transpose()) + geometry::skew(sinc * w);
   R.diagonal().array() += 1.0 - A * t2;
-  const Vector3 sw = sinc * w;
-  R(0, 1) -= sw.z();
-  R(1, 0) += sw.z();
-  R(0, 2) += sw.y();
-  R(2, 0) -= sw.y();
-  R(1, 2) -= sw.x();
-  R(2, 1) += sw.x();
   Pose X = Pose::Identity();
   X.linear() = R;
   const Vector3 u = xi.v * s;
@@ -105,7 +101,7 @@ ChordBound chord_bound(const Pose& X) {
   }
   // sin(angle) from the skew part, exact for small angles where 1 - cos(angle) is not. asin's
   // series has coefficients 1, then at most 1/6: asin(s) <= s + s^3 / (6 (1 - s^2)).
-  const double s = std::min(1.0, 0.5 * Vector3(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1)).norm());
+  const double s = std::min(1.0, 0.5 * twice_sin_axis(R).norm());
   const double angle = s < 0.99 ? s + s * s * s / (6.0 * (1.0 - s * s)) : 0.5 * kPi;
   // Slack for the rounding of s (a few ulps of R's entries).
   b.angle_rad = std::min(0.5 * kPi, angle) * (1.0 + 1e-12) + 1e-15;
