@@ -221,6 +221,14 @@ void World::rebuild_units() {
   units_dirty_ = false;
 }
 
+double World::envelope_m(const Unit& u) const {
+  return u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+}
+
+double World::reach_m(std::size_t i) const {
+  return envelope_m(units_[i]) + bounds_[i] + (params_.contact_tolerance_m + 1e-9);
+}
+
 void World::compute_piece_bounds() {
   for (const MovingPiece& m : moving_pieces_) {
     piece_bounds_[static_cast<std::size_t>(m.handle)] =
@@ -248,7 +256,7 @@ void World::activate_all() {
 void World::park(int i) {
   const auto k = static_cast<std::size_t>(i);
   const Unit& u = units_[k];
-  const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+  const double eps = envelope_m(u);
   const auto a = static_cast<std::size_t>(u.moving_shape), b = static_cast<std::size_t>(u.env_shape);
   const bool both_move = bodies_[static_cast<std::size_t>(u.env_body)].frame >= 0;
   parked_[k] = 1;
@@ -329,7 +337,6 @@ Pose World::body_pose(int body) const {
 // motion bound) or only the near ones.
 void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all,
                            bool far_as_bound) {
-  const double margin = params_.contact_tolerance_m + 1e-9;
   for (const std::size_t i : active_) {
     if (!all && !near_[i]) continue;
     Unit& u = units_[i];
@@ -338,7 +345,7 @@ void World::evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>
     const Polyhedron& A = engine_.shape(u.moving_shape);
     const Polyhedron& B = engine_.shape(u.env_shape);
     UnitState& st = out[i];
-    const double reach = (u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m) + bounds_[i] + margin;
+    const double reach = reach_m(i);
     if (all) {
       const double lb = (XA * A.sphere_center_O() - XB * B.sphere_center_O()).norm() -
                         A.sphere_radius_m() - B.sphere_radius_m();
@@ -396,7 +403,7 @@ const StepResult& World::finish_evaluation() {
   evaluate_units(X0_, state_now_, true);
   state_now_valid_ = true;
   for (const std::size_t i : active_) {
-    thresholds_[i] = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+    thresholds_[i] = envelope_m(units_[i]);
     near_[i] = state_now_[i].exact;
   }
   reset_result();
@@ -459,7 +466,7 @@ double World::separate(double max_m) {
     const Polyhedron& A = engine_.shape(u.moving_shape);
     const Polyhedron& B = engine_.shape(u.env_shape);
     const Pose X_WA = piece_pose(u.moving_body, X0_), X_WB = piece_pose(u.env_body, X0_);
-    const double eps = u.wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
+    const double eps = envelope_m(u);
     auto lowest = [](const Polyhedron& P, const Pose& X, const Vector3& n) {
       double lo = kInf;
       for (const Vector3& v : P.vertices()) lo = std::min(lo, n.dot(X * v));
@@ -519,7 +526,6 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   }
   const double tol_pen = params_.penetration_tolerance_m;
   const double tol_c = params_.contact_tolerance_m;
-  const double margin = tol_c + 1e-9;
   // Bound on how far each pair's distance can shrink over the step: the moving piece's motion
   // bound, plus the other piece's when it moves too. Once per moving piece (a piece's engine
   // handle belongs to one body), not once per pair.
@@ -542,8 +548,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
     bool missing = false;
     for (const std::size_t i : active_) {
       UnitState& st = state_now_[i];
-      const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
-      near_[i] = !st.exact && st.lb <= eps + bounds_[i] + margin;
+      near_[i] = !st.exact && st.lb <= reach_m(i);
       if (near_[i]) {
         // The decayed bound no longer rules the pair out: refresh it from the bounding spheres
         // before paying for a narrow-phase query.
@@ -554,7 +559,7 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
                                  piece_pose(u.env_body, X0_) * B.sphere_center_O())
                                         .norm() -
                                     A.sphere_radius_m() - B.sphere_radius_m());
-        near_[i] = st.lb <= eps + bounds_[i] + margin;
+        near_[i] = st.lb <= reach_m(i);
       }
       missing = missing || near_[i];
     }
@@ -563,8 +568,8 @@ const StepResult& World::step(const Pose& X_WE_cmd, const std::vector<Pose>& X_W
   bool penetration_at_start = false;
   for (const std::size_t i : active_) {
     const UnitState& st = state_now_[i];
-    const double eps = units_[i].wanted ? params_.epsilon_m : params_.unwanted_epsilon_m;
-    near_[i] = st.exact && !st.overlapping && st.d <= eps + bounds_[i] + margin;
+    const double eps = envelope_m(units_[i]);
+    near_[i] = st.exact && !st.overlapping && st.d <= reach_m(i);
     thresholds_[i] = st.exact ? std::min(eps, st.d) : eps;
     s_lo_[i] = st;
     if (st.exact && st.overlapping) penetration_at_start = true;

@@ -193,6 +193,13 @@ class World {
   // A pair of two moving pieces waits in both pieces' heaps with half its slack each (it cannot
   // reach the envelope before one of them has used up its half).
   void activate_all();
+  // A unit's contact envelope: epsilon_m for a wanted pair, unwanted_epsilon_m (a safety margin)
+  // for an unwanted one.
+  double envelope_m(const Unit& u) const;
+  // How close unit i's pieces may be at the step's start and still meet within this step: the
+  // envelope, the motion bound bounds_[i] and the contact tolerance (+1 nm). A certified lower
+  // bound above it rules the pair out for the step.
+  double reach_m(std::size_t i) const;
   void compute_piece_bounds();  // from motions_
   void add_travel(double fraction);  // of this step's piece bounds, to the pieces' travel
   const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
