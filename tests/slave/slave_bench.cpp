@@ -100,8 +100,6 @@ Pose command(const Pose& E0, long long i, double press_m) {
   return cmd;
 }
 
-constexpr int kPasses = 3;  // the recorded pass and two repeats (StepTimings::add_pass)
-
 void run(benchmark::State& state, std::unique_ptr<VirtualSlave> (*make)(Pose*), double press_m) {
   Pose E0;
   const auto slave = make(&E0);
@@ -125,7 +123,7 @@ void run(benchmark::State& state, std::unique_ptr<VirtualSlave> (*make)(Pose*), 
     timings.add(state, test::micros(t0, t1), engine, v.last_queries(), r.status == SlaveStatus::stopped_at_contact);
     ++i;
   }
-  for (int pass = 1; pass < kPasses; ++pass) {
+  for (int pass = 1; pass < test::StepTimings::kPasses; ++pass) {
     Pose E0_again;
     const auto again = make(&E0_again);
     again->record_queries(true);
@@ -206,7 +204,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
-  for (int pass = 1; pass < kPasses; ++pass) {
+  for (int pass = 1; pass < test::StepTimings::kPasses; ++pass) {
     WorldB again = make_world_b();
     test::StepTimings::Pass p = timings.new_pass();
     for (long long k = 0; k < i; ++k) {

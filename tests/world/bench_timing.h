@@ -54,6 +54,8 @@ inline double micros(BenchClock::time_point t0, BenchClock::time_point t1) {
 // step. min_of_passes_{moving,stopped}_* give each kind's own figures (in runs with both kinds:
 // the held block on table and wall only slides).
 struct StepTimings {
+  static constexpr int kPasses = 3;  // the recorded pass and two repeats (add_pass)
+
   std::vector<double> step_us, bare_us, rerun_us;
   std::vector<char> stopped;              // per step: it stopped at a contact
   std::vector<World::PairPose> queries;   // every step's queries, in order

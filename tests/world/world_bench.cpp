@@ -83,8 +83,6 @@ void command(const Bench& b, long long i, bool move_links, double press_m, Pose*
   }
 }
 
-constexpr int kPasses = 3;  // the recorded pass and two repeats (StepTimings::add_pass)
-
 void run(benchmark::State& state, Bench (*make)(), bool move_links, double press_m) {
   Bench b = make();
   World& w = *b.world;
@@ -109,7 +107,7 @@ void run(benchmark::State& state, Bench (*make)(), bool move_links, double press
     timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
-  for (int pass = 1; pass < kPasses; ++pass) {
+  for (int pass = 1; pass < test::StepTimings::kPasses; ++pass) {
     Bench again = make();
     again.world->record_queries(true);
     test::StepTimings::Pass p = timings.new_pass();
