@@ -5,6 +5,7 @@
 # waits for the operator. Run with scenarios/table_touch.tp.
 name: table_miss
 description: Table 12 cm lower than modelled; the guarded approach fails and is reported
+program: table_touch.tp   # the written teleprogram a run sends (no live plan)
 robot:
   file: ../configs/robots/puma560.yaml
 scene:

@@ -6,6 +6,7 @@
 # Program: scenarios/table_touch.tp (what a teleoperator produced for this task).
 name: table_touch
 description: Guarded approach to a table 8 mm lower than modelled, slide, lift off
+program: table_touch.tp   # the written teleprogram a run sends (no live plan)
 robot:
   file: ../configs/robots/puma560.yaml
 scene:

@@ -455,7 +455,7 @@ RobotSection parse_robot_section(const config::Node& robot, const std::string& b
 
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir) {
   root.check_keys({"name", "description", "robot", "scene", "truth", "workcell", "task", "plan",
-                   "station", "success"});
+                   "program", "station", "success"});
   Scenario s;
   s.source = root.file();
   s.base_dir = base_dir;
@@ -503,6 +503,13 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
   s.robot = parse_robot_section(robot, base_dir, s.workcell.gripper.max_opening_m);
   if (root.has("task")) s.task = root["task"];
   if (root.has("plan")) s.plan = root["plan"];
+  if (root.has("program")) {
+    const config::Node p = root["program"];
+    if (s.plan) p.fail("a scenario has a plan: (a live operator) or names a program:, not both");
+    const std::string file = p.as<std::string>();
+    if (file.empty()) p.fail("empty program path");
+    s.program = config::resolve_path(base_dir, file);
+  }
   if (root.has("station")) s.station = root["station"];
   return s;
 }

@@ -21,6 +21,7 @@
 //     workcell: {forces_N: {...}, safety: {...}, wrist: {...}, sensor: {...}, gripper: {...},
 //                rates_hz: {...}, tolerances: {...}}
 //     task: ...   plan: ...   station: ...       # raw
+//     program: table_touch.tp                    # a written teleprogram (instead of a plan)
 
 #include "common/config/config.h"
 #include "common/robot/robot_model.h"
@@ -194,6 +195,9 @@ struct Scenario {
   WorkcellParams workcell;
   std::optional<config::Node> task;  ///< raw, for the interpreter / supervisor
   std::optional<config::Node> plan;  ///< raw, for scripted runs
+  /// The written teleprogram a run of the scenario sends when it has no plan (`program:`, a
+  /// path relative to the scenario's folder, resolved); never together with a plan.
+  std::optional<std::string> program;
   std::optional<config::Node> station;  ///< raw, the station loop's parameters (master/loop_config.h)
 
   const Object* find(const std::string& name) const;

@@ -4,13 +4,12 @@
 // LinkStatistics to both sides. Exit status: 0 clean stop, 2 bad input (e.g. a malformed profile).
 #include "common/config/config.h"
 #include "common/log/log.h"
+#include "common/runtime/cli.h"
 #include "common/runtime/runtime.h"
 #include "common/time/clock.h"
 #include "idl/dds/dds_endpoint.h"
 #include "link_emulator/app/emulator.h"
-#include "link_emulator/link/profile.h"
-
-#include <CLI/CLI.hpp>
+#include "common/link_profile/link_profile.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -28,27 +27,18 @@ int main(int argc, char** argv) {
   int domain_b = 11;
   std::uint64_t seed = 1;
   std::string stats_csv;
-  double duration_s = 0;
   double stats_period_s = 1.0;
-  std::string dds_profile = "configs/dds/loopback.xml";
-  std::string log_level = "info";
-  int rt_priority = 0;
+  tp::runtime::ProcessOptions process;
+  tp::runtime::add_process_flags(app, process, tp::runtime::kDdsFlags | tp::runtime::kLogFlags | tp::runtime::kDurationFlag);
   app.add_option("--profile,--link", profile_path, "Link profile YAML (configs/links/*.yaml)")->required();
   app.add_option("--domain-a", domain_a, "DDS domain of the station side")->check(CLI::Range(0, 232));
   app.add_option("--domain-b", domain_b, "DDS domain of the workcell side")->check(CLI::Range(0, 232));
   app.add_option("--seed", seed, "Seed of the loss, jitter and duplication draws");
   app.add_option("--stats", stats_csv, "Write one CSV row per message (direction, topic, sequence, "
                                        "bytes, sent_s, delivered_s, drop_reason)");
-  app.add_option("--duration", duration_s, "Stop after this many seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
   app.add_option("--stats-period", stats_period_s, "Seconds between LinkStatistics messages")
       ->check(CLI::PositiveNumber);
-  app.add_option("--dds-profile", dds_profile, "Fast DDS XML profiles (default: loopback only)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
-  app.add_option("--rt-priority", rt_priority,
-                 "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
-      ->check(CLI::Range(0, 99));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
 
   if (domain_a == domain_b) {
     std::fprintf(stderr, "link_emulator: --domain-a and --domain-b must differ (both %d): the two "
@@ -64,18 +54,13 @@ int main(int argc, char** argv) {
   }
 
   try {
-    tp::log::set_component("link");
-    tp::log::set_level(log_level);
-    tp::runtime::install_stop_handlers();
-    if (rt_priority > 0 && !tp::runtime::try_realtime_priority(rt_priority)) {
-      tp::log::warn("cannot run under SCHED_FIFO priority {}; timing may suffer under load", rt_priority);
-    }
+    tp::runtime::start_process("link", process);
     std::unique_ptr<tp::link::StatsCsvWriter> stats;
     if (!stats_csv.empty()) stats = std::make_unique<tp::link::StatsCsvWriter>(stats_csv);
     tp::time::HostSteadyClock clock;
     tp::link_emulator::Emulator emulator(*profile, seed, clock, &tp::dds::serialized_size);
 
-    const std::string profiles_file = tp::runtime::find_project_file(dds_profile);
+    const std::string profiles_file = tp::runtime::find_project_file(process.dds_profile);
     auto options_for = [&](int domain, Direction incoming, Direction outgoing) {
       tp::dds::EndpointOptions options;
       options.domain_id = domain;
@@ -98,9 +83,8 @@ int main(int argc, char** argv) {
     const double start_s = clock.now_s();
     double next_stats_s = start_s + stats_period_s;
     std::uint64_t stats_seq = 1;
-    while (!tp::runtime::stop_requested()) {
+    while (!tp::runtime::should_stop(process, start_s, clock.now_s())) {
       const double now_s = clock.now_s();
-      if (duration_s > 0 && now_s - start_s >= duration_s) break;
       emulator.run_once(deliver, std::min(0.05, std::max(0.0, next_stats_s - now_s)));
       if (stats) {
         for (const auto& record : emulator.take_completed_records()) stats->write(record);

@@ -1,4 +1,5 @@
-# tp_link: the link model as a pure library (profiles, channels, stats, in-memory transport).
+# tp_link: the link model as a pure library (channels, stats, in-memory transport), on the
+# profiles of common/link_profile.
 tp_library(tp_link
-  SOURCES profile.cpp channel.cpp stats.cpp in_memory_link.cpp
-  PUBLIC_DEPS tp_config tp_transport tp_time)
+  SOURCES channel.cpp stats.cpp in_memory_link.cpp
+  PUBLIC_DEPS tp_link_profile tp_config tp_transport tp_time)

@@ -4,7 +4,7 @@
 // Semantics (serialisation, queue, loss, duplication, outages, seeding): docs/link_model.md.
 
 #include "common/transport/messages.h"
-#include "link_emulator/link/profile.h"
+#include "common/link_profile/link_profile.h"
 
 #include <cstddef>
 #include <cstdint>

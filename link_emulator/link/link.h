@@ -3,5 +3,5 @@
 
 #include "link_emulator/link/channel.h"
 #include "link_emulator/link/in_memory_link.h"
-#include "link_emulator/link/profile.h"
+#include "common/link_profile/link_profile.h"
 #include "link_emulator/link/stats.h"

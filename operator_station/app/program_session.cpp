@@ -41,13 +41,18 @@ double ProgramSession::operator_time_s(const lang::Command& c) const {
   }
 }
 
-std::vector<transport::Message> ProgramSession::step(double now_s) {
+double ProgramSession::stream_time_s(std::size_t index) const {
+  double t = 0;
+  for (const auto& c : streams_[index].commands) t += operator_time_s(c);
+  return t;
+}
+
+std::vector<transport::Message> ProgramSession::poll(double now_s) {
   if (start_s_ < 0) {
     start_s_ = now_s;
     next_ready_s_ = now_s;
     if (!streams_.empty()) {
-      double t = 0;
-      for (const auto& c : streams_.front().commands) t += operator_time_s(c);
+      const double t = stream_time_s(0);
       next_ready_s_ += t;
       operator_time_s_ += t;
     }
@@ -55,15 +60,14 @@ std::vector<transport::Message> ProgramSession::step(double now_s) {
   // The operator closes a stream once she performed its motions in the virtual world (§8).
   while (next_stream_ < streams_.size() && now_s >= next_ready_s_ && !supervisor_.halted()) {
     const auto& stream = streams_[next_stream_];
-    const std::uint64_t first_seq = supervisor_.commands().empty()
-                                        ? 1
-                                        : supervisor_.commands().back().seq + 1;
-    const std::uint64_t id = supervisor_.submit(stream.commands, now_s);
-    if (id != 0 && sink_) sink_(id, first_seq, stream.commands);
+    SentStream sent;
+    sent.first_seq = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+    sent.id = supervisor_.submit(stream.commands, now_s);
+    sent.commands = stream.commands;
+    if (sent.id != 0) sent_.push_back(std::move(sent));
     ++next_stream_;
     if (next_stream_ < streams_.size()) {
-      double t = 0;
-      for (const auto& c : streams_[next_stream_].commands) t += operator_time_s(c);
+      const double t = stream_time_s(next_stream_);
       next_ready_s_ += t;
       operator_time_s_ += t;
     }
@@ -71,7 +75,13 @@ std::vector<transport::Message> ProgramSession::step(double now_s) {
   return supervisor_.step(now_s);
 }
 
-void ProgramSession::on_message(const transport::Message& message, double now_s) {
+std::vector<SentStream> ProgramSession::take_streams() {
+  std::vector<SentStream> out;
+  out.swap(sent_);
+  return out;
+}
+
+void ProgramSession::receive(const transport::Message& message, double now_s) {
   supervisor_.on_message(message, now_s);
 }
 
@@ -80,28 +90,12 @@ bool ProgramSession::done() const {
   return next_stream_ == streams_.size() && supervisor_.idle();
 }
 
-ProgramSummary ProgramSession::summary() const {
-  ProgramSummary s;
-  s.start_s = start_s_;
-  s.operator_time_s = operator_time_s_;
-  s.stats = supervisor_.stats();
-  const auto& commands = supervisor_.commands();
-  bool all_done = next_stream_ == streams_.size() && !commands.empty();
-  double last = -1;
-  for (const auto& c : commands) {
-    all_done = all_done && c.state == supervisor::CommandState::kDone;
-    if (supervisor::is_final(c.state)) last = std::max(last, c.finished_s);
-    if (s.failure_reason.empty() &&
-        (c.state == supervisor::CommandState::kFailed || c.state == supervisor::CommandState::kRejected)) {
-      s.failure_reason = "seq " + std::to_string(c.seq) + " " + lang::op_name(c.command.op) + " " +
-                         supervisor::state_name(c.state) + ": " + c.reason;
-    }
-  }
-  s.success = all_done;
-  s.last_confirmation_s = last;
-  s.task_time_s = all_done && last >= 0 ? last - start_s_ : -1;
-  if (!all_done && s.failure_reason.empty()) s.failure_reason = "unfinished";
-  return s;
+supervisor::RunSummary ProgramSession::summary() const {
+  supervisor::RunEnd end;
+  end.start_s = start_s_;
+  end.operator_time_s = operator_time_s_;
+  end.finished = next_stream_ == streams_.size();
+  return supervisor::summarize(supervisor_, end);
 }
 
 }  // namespace teleprog::station

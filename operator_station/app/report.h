@@ -1,8 +1,12 @@
 #pragma once
 // The run report (docs/report_schema.md): one JSON object per run, the same fields in the
 // distributed and in-process modes. Fields a run mode cannot measure are written as null.
+//
+//   station::write_report("r.json", report);
+//   const station::RunReport back = station::read_report("r.json");   // the same fields
+//   std::puts(station::summary_text(back).c_str());
 
-#include "operator_station/app/program_session.h"
+#include "operator_station/supervisor/run_summary.h"
 
 #include <array>
 #include <optional>
@@ -28,7 +32,7 @@ struct RunReport {
   std::string mode;  ///< "distributed" or "in-process"
   std::uint64_t seed = 1;
   double one_way_delay_s = 0;
-  ProgramSummary summary;
+  supervisor::RunSummary summary;
   std::uint64_t downlink_bytes = 0;
   std::optional<std::uint64_t> unwanted_collisions;  ///< virtual-world runs only
   std::optional<std::uint64_t> arm_refusals;         ///< virtual-world runs only
@@ -45,5 +49,14 @@ struct RunReport {
 std::string to_json(const RunReport& report);
 /// Writes it. @throws std::runtime_error naming the path when it cannot be written.
 void write_report(const std::string& path, const RunReport& report);
+/// The report from its JSON text. @throws std::runtime_error naming `source` and the field when
+/// a field is missing or of the wrong type.
+RunReport report_from_json(const std::string& text, const std::string& source);
+/// Reads a report file. @throws std::runtime_error naming the path (cannot read, bad field).
+RunReport read_report(const std::string& path);
+
+/// The run's outcome for a person, a few lines: "SCENARIO POLICY over LINK (MODE, seed N):
+/// success", task time (or "n/a" and the cause for a failed run), commands, errors, bytes.
+std::string summary_text(const RunReport& report);
 
 }  // namespace teleprog::station

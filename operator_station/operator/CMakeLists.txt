@@ -1,5 +1,6 @@
-# tp_operator: the scripted operator (seed §4.3): the scenario's `plan:` (docs/plan_schema.md) and
-# the step object that turns it into handle readings for the station loop, with seeded tremor.
+# tp_operator: the scripted operator (seed §4.3): the scenario's `plan:` (docs/plan_schema.md), the
+# step object that turns it into handle readings with seeded tremor, and the client that drives the
+# station session with it.
 tp_library(tp_operator
-  SOURCES plan.cpp tremor.cpp scripted_operator.cpp
-  PUBLIC_DEPS tp_master tp_filter tp_world tp_config tp_geometry)
+  SOURCES plan.cpp tremor.cpp scripted_operator.cpp scripted_client.cpp
+  PUBLIC_DEPS tp_session tp_master tp_filter tp_world tp_config tp_geometry)

@@ -4,6 +4,7 @@
 #include <iterator>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 namespace teleprog::scripted {
 
@@ -279,12 +280,13 @@ Step parse_step(const config::Node& s, const OperatorParams& op) {
     }
     case Action::insert: {
       const config::Node a = s[key];
-      a.check_keys({"hole", "depth_m", "clearance_m"});
+      a.check_keys({"hole", "depth_m", "clearance_m", "axis"});
       st.insert.hole = a.required<std::string>("hole");
       if (st.insert.hole.empty()) a["hole"].fail("empty hole name");
       (void)a["depth_m"];  // required: throws "missing field"
       st.insert.depth_m = positive(a, "depth_m", 0.0);
       st.insert.clearance_m = non_negative(a, "clearance_m", 0.0);
+      if (a.has("axis")) st.insert.axis_W = unit_vector(a, "axis");
       break;
     }
   }
@@ -318,6 +320,21 @@ Location Location::of(const config::Node& node) {
 const char* to_string(Action a) {
   const auto i = static_cast<std::size_t>(a);
   return i < std::size(kActionNames) ? kActionNames[i] : "?";
+}
+
+bool needs_contact(Action action) {
+  return action == Action::slide || action == Action::pivot || action == Action::push;
+}
+
+int restart_fallback(const Plan& plan, int index) {
+  if (index < 0 || index >= static_cast<int>(plan.steps.size())) {
+    throw std::out_of_range("restart_fallback: step " + std::to_string(index) + " of a plan of " +
+                            std::to_string(plan.steps.size()) + " steps");
+  }
+  for (int k = index - 1; k >= 0; --k) {
+    if (plan.steps[static_cast<std::size_t>(k)].action == Action::approach) return k;
+  }
+  return -1;
 }
 
 std::optional<filter::Mode> parse_mode(const std::string& name) {

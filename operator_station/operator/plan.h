@@ -9,6 +9,7 @@
 #include "common/config/config.h"
 #include "common/geometry/pose.h"
 #include "operator_station/filter/filter.h"
+#include "operator_station/master/operator_io.h"
 #include "operator_station/world/contact.h"
 #include "operator_station/world/scene.h"
 
@@ -80,12 +81,8 @@ struct MoveTarget {
   std::optional<Vector3> rpy_rad;      ///< when relative_to is given
 };
 
-/// A request for the autonomous insertion procedure (seed §6.5 high-level operations).
-struct InsertRequest {
-  std::string hole;
-  double depth_m = 0.0;
-  double clearance_m = 0.0;
-};
+/// A request for the autonomous insertion procedure (seed §8 high-level operations).
+using InsertRequest = master::InsertRequest;
 
 struct Step {
   Action action = Action::move_to;
@@ -127,6 +124,14 @@ Plan load_plan_file(const std::string& scenario_path);
 /// Checks the object names of a plan against the operator's model: contact_with and relative_to
 /// must name scene objects, grasp a movable one. @throws config::Error at the offending field.
 void check_plan(const Plan& plan, const world::Scene& scene);
+
+/// True for the actions that continue a contact (slide, pivot, push): they cannot start without
+/// one, so a retry after a rollback (seed §4.9) that leaves the contact open restarts earlier.
+bool needs_contact(Action action);
+/// The step a retry of step `index` restarts from when its contact is gone after a rollback: the
+/// last approach before it, or -1 when there is none (retry `index` itself then).
+/// @throws std::out_of_range when index is not a step of the plan.
+int restart_fallback(const Plan& plan, int index);
 
 /// "free" (= free_general), "free_general", ..., "push_align"; nullopt when unknown.
 std::optional<filter::Mode> parse_mode(const std::string& name);

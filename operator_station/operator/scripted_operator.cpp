@@ -33,16 +33,6 @@ std::uint64_t mix(std::uint64_t seed) { return seed ^ 0xA5A5A5A55A5A5A5Aull; }
 
 }  // namespace
 
-const char* to_string(EventKind k) {
-  switch (k) {
-    case EventKind::select_mode: return "select_mode";
-    case EventKind::grasp: return "grasp";
-    case EventKind::release: return "release";
-    case EventKind::insert: return "insert";
-  }
-  return "?";
-}
-
 ScriptedOperator::ScriptedOperator(Plan plan, const master::LoopParams& loop)
     : plan_(std::move(plan)),
       loop_(loop),
@@ -110,9 +100,9 @@ void ScriptedOperator::fail(const std::string& why) {
   out_.failed_step = current_;
 }
 
-const OperatorOutput& ScriptedOperator::step(const world::World& world, const world::StepResult& last,
-                                             filter::Mode mode) {
-  out_.events.clear();
+const OperatorOutput& ScriptedOperator::step(const master::Observation& seen) {
+  out_.input.events.clear();
+  out_.events_step = -1;
   out_.new_reading = false;
   out_.completed_step = -1;
   out_.failed_step = -1;
@@ -126,14 +116,14 @@ const OperatorOutput& ScriptedOperator::step(const world::World& world, const wo
   w_W_.setZero();
   if (!holding_ && !failed_ && !done()) {
     if (!st_.started) {
-      start_step(world, last, mode);
+      start_step(seen);
     } else {
-      const int r = evaluate_step(world, last, mode);
+      const int r = evaluate_step(seen);
       if (r > 0) {
         out_.completed_step = current_;
         ++current_;
         st_ = StepState{};
-        if (!done()) start_step(world, last, mode);
+        if (!done()) start_step(seen);
       } else if (r == 0) {
         // A slide or pivot frozen by a new contact (or a contact mode lost and regained), or a
         // step with an in_mode frozen by a contact that appeared during it (e.g. the finger
@@ -141,72 +131,71 @@ const OperatorOutput& ScriptedOperator::step(const world::World& world, const wo
         // again.
         const Step& s = plan_.steps[static_cast<std::size_t>(current_)];
         const bool contact_step = s.action == Action::slide || s.action == Action::pivot;
-        const bool frozen_in_mode = s.mode && s.action != Action::mode && mode == filter::Mode::freeze;
-        if ((contact_step || frozen_in_mode) && mode != *s.mode && !last.constraints.empty()) {
-          out_.events.push_back({});
-          out_.events.back().kind = EventKind::select_mode;
-          out_.events.back().mode = *s.mode;
-          out_.events.back().step = current_;
+        const bool frozen_in_mode = s.mode && s.action != Action::mode && seen.mode == filter::Mode::freeze;
+        if ((contact_step || frozen_in_mode) && seen.mode != *s.mode && !seen.constraints.empty()) {
+          emit(master::OperatorEventKind::select_mode).mode = *s.mode;
         }
       }
     }
-    if (!failed_ && !done()) intend(world, last, n * dt_loop_);
+    if (!failed_ && !done()) intend(seen, n * dt_loop_);
   }
-  make_reading(world.X_WE(), t, n);
+  make_reading(seen.X_WE, t, n);
   return out_;
 }
 
-void ScriptedOperator::start_step(const world::World& world, const world::StepResult& last, filter::Mode mode) {
+master::OperatorEvent& ScriptedOperator::emit(master::OperatorEventKind kind) {
+  out_.input.events.push_back({});
+  out_.input.events.back().kind = kind;
+  out_.events_step = current_;
+  return out_.input.events.back();
+}
+
+void ScriptedOperator::start_step(const master::Observation& seen) {
   const Step& s = plan_.steps[static_cast<std::size_t>(current_)];
   st_ = StepState{};
   st_.started = true;
   st_.t_start_s = time_s() - dt_loop_;  // the cycle being served
-  st_.X_WE_start = world.X_WE();
+  st_.X_WE_start = seen.X_WE;
   st_.X_WE_goal = st_.X_WE_start;
-  st_.held_at_start = world.held();
-  for (const world::Contact& c : last.contacts) st_.contacts_at_start.push_back({{c.f1.object, c.f2.object}, c.type});
+  st_.held_at_start = seen.held;
+  for (const world::Contact& c : seen.contacts) st_.contacts_at_start.push_back({{c.f1.object, c.f2.object}, c.type});
 
-  auto emit = [&](EventKind kind) -> OperatorEvent& {
-    out_.events.push_back({});
-    out_.events.back().kind = kind;
-    out_.events.back().step = current_;
-    return out_.events.back();
-  };
-  if (s.mode && (s.action == Action::mode || *s.mode != mode)) emit(EventKind::select_mode).mode = *s.mode;
+  using Kind = master::OperatorEventKind;
+  if (s.mode && (s.action == Action::mode || *s.mode != seen.mode)) emit(Kind::select_mode).mode = *s.mode;
 
   switch (s.action) {
     case Action::move_to: {
-      Pose X_WF_now = world.X_WE();  // the frame that goes to the target, now
+      Pose X_WF_now = seen.X_WE;  // the frame that goes to the target, now
       if (s.target.frame == TargetFrame::held) {
-        if (world.held().empty()) return fail("move_to with frame held: nothing is held");
-        X_WF_now = world.body_pose(world.find_body(world.held()));
+        if (seen.held.empty()) return fail("move_to with frame held: nothing is held");
+        X_WF_now = seen.pose_of(seen.held);
       }
       Pose X_WF_goal = s.target.X_W_target;
       if (s.target.relative_to) {
-        const int b = world.find_body(*s.target.relative_to);
+        const int b = seen.find_body(*s.target.relative_to);
         if (b < 0) return fail("move_to relative_to: unknown object '" + *s.target.relative_to + "'");
         X_WF_goal = Pose::Identity();
         X_WF_goal.linear() = s.target.rpy_rad ? geometry::rpy_to_matrix(*s.target.rpy_rad) : X_WF_now.linear();
-        X_WF_goal.translation() = world.body_pose(b).translation() + s.target.offset_m_W;
+        X_WF_goal.translation() = seen.X_WO[static_cast<std::size_t>(b)].translation() + s.target.offset_m_W;
       }
       // X_WE_goal = X_WF_goal * X_FE with the current (rigid) X_FE.
-      st_.X_WE_goal = X_WF_goal * (X_WF_now.inverse() * world.X_WE());
+      st_.X_WE_goal = X_WF_goal * (X_WF_now.inverse() * seen.X_WE);
       break;
     }
     case Action::slide:
     case Action::pivot:
-      if (last.constraints.empty()) {
+      if (seen.constraints.empty()) {
         return fail(std::string(to_string(s.action)) + " needs a contact: there is none at the step's start");
       }
       break;
     case Action::grasp:
-      emit(EventKind::grasp).object = s.object;
+      emit(Kind::grasp).object = s.object;
       break;
     case Action::release:
-      emit(EventKind::release);
+      emit(Kind::release);
       break;
     case Action::insert:
-      emit(EventKind::insert).insert = s.insert;
+      emit(Kind::insert).insert = s.insert;
       break;
     case Action::approach:
     case Action::push:
@@ -215,12 +204,11 @@ void ScriptedOperator::start_step(const world::World& world, const world::StepRe
   }
 }
 
-bool ScriptedOperator::contact_condition(const Until& u, const world::World& world,
-                                         const world::StepResult& last) const {
+bool ScriptedOperator::contact_condition(const Until& u, const master::Observation& seen) const {
   if (!u.has_contact_condition()) return false;
-  for (const world::Contact& c : last.contacts) {
-    if (u.contact_with && world.body_name(c.f1.object) != *u.contact_with &&
-        world.body_name(c.f2.object) != *u.contact_with) {
+  const auto name = [&](int body) -> const std::string& { return seen.body_names.at(static_cast<std::size_t>(body)); };
+  for (const world::Contact& c : seen.contacts) {
+    if (u.contact_with && name(c.f1.object) != *u.contact_with && name(c.f2.object) != *u.contact_with) {
       continue;
     }
     if (u.contact_type && c.type != *u.contact_type) continue;
@@ -245,15 +233,16 @@ std::string describe_contact(const Until& u) {
 }
 }  // namespace
 
-int ScriptedOperator::evaluate_step(const world::World& world, const world::StepResult& last, filter::Mode mode) {
+int ScriptedOperator::evaluate_step(const master::Observation& seen) {
   const Step& s = plan_.steps[static_cast<std::size_t>(current_)];
   const Until& u = s.until;
   const double elapsed = time_s() - dt_loop_ - st_.t_start_s;
-  const Pose& X = world.X_WE();
+  const Pose& X = seen.X_WE;
+  const filter::Mode mode = seen.mode;
   const double travelled = (X.translation() - st_.X_WE_start.translation()).dot(s.direction_W);
   const double turned = rotation_vector(X.linear() * st_.X_WE_start.linear().transpose()).dot(s.axis_W);
   std::string missing;
-  if (contact_condition(u, world, last)) return 1;
+  if (contact_condition(u, seen)) return 1;
   switch (s.action) {
     case Action::move_to: {
       const double dp = (st_.X_WE_goal.translation() - X.translation()).norm();
@@ -290,13 +279,13 @@ int ScriptedOperator::evaluate_step(const world::World& world, const world::Step
       missing = std::string("mode is ") + filter::to_string(mode) + ", wanted " + filter::to_string(*s.mode);
       break;
     case Action::grasp:
-      if (world.held() == s.object) return 1;
+      if (seen.held == s.object) return 1;
       missing = "'" + s.object + "' is not held";
       break;
     case Action::release:
       // Released: nothing held, or no longer what was held (a station may hold its tool again).
-      if (world.held().empty() || world.held() != st_.held_at_start) return 1;
-      missing = "'" + world.held() + "' is still held";
+      if (seen.held.empty() || seen.held != st_.held_at_start) return 1;
+      missing = "'" + seen.held + "' is still held";
       break;
     case Action::insert:
       return 1;
@@ -308,11 +297,11 @@ int ScriptedOperator::evaluate_step(const world::World& world, const world::Step
   return 0;
 }
 
-void ScriptedOperator::intend(const world::World& world, const world::StepResult& last, double dt_r) {
+void ScriptedOperator::intend(const master::Observation& seen, double dt_r) {
   const Step& s = plan_.steps[static_cast<std::size_t>(current_)];
   const double v_max = s.speed_m_per_s.value_or(plan_.op.speed_m_per_s);
   const double w_max = s.speed_rad_per_s.value_or(plan_.op.speed_rad_per_s);
-  const Pose& X = world.X_WE();
+  const Pose& X = seen.X_WE;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // Remaining motion in "seconds at full speed" and the unit-speed direction of the motion.
   double rho = 0;
@@ -355,20 +344,20 @@ void ScriptedOperator::intend(const world::World& world, const world::StepResult
   w_W_ = u * w_dir;
   // Pivoting: the hand turns the held object about the contact, so the wrist moves rigidly
   // about the contact point (mean of the constraint points): v = ω × (p_wrist - p_contact).
-  if (s.action == Action::pivot && !last.constraints.empty()) {
+  if (s.action == Action::pivot && !seen.constraints.empty()) {
     Vector3 p_EoC_W = Vector3::Zero();
-    for (const world::Constraint& c : last.constraints) p_EoC_W += c.p_EoC_W;
-    p_EoC_W /= static_cast<double>(last.constraints.size());
+    for (const world::Constraint& c : seen.constraints) p_EoC_W += c.p_EoC_W;
+    p_EoC_W /= static_cast<double>(seen.constraints.size());
     v_W_ += p_EoC_W.cross(w_W_);
   }
   // While sliding (or idle in slide mode) the hand presses into the contact normals it is not
   // moving along, so that tremor does not break the contact (the slide filter drops the press).
   const bool moving_freely = s.action == Action::move_to || s.action == Action::approach || s.action == Action::push ||
                              s.action == Action::pivot;
-  if (!moving_freely && plan_.op.press_speed_m_per_s > 0 && !last.constraints.empty()) {
+  if (!moving_freely && plan_.op.press_speed_m_per_s > 0 && !seen.constraints.empty()) {
     const Vector3 d = s.action == Action::slide ? s.direction_W : Vector3::Zero();
     Vector3 n_sum = Vector3::Zero();
-    for (const world::Constraint& c : last.constraints) {
+    for (const world::Constraint& c : seen.constraints) {
       if (std::abs(c.n_W.dot(d)) < 0.7) n_sum += c.n_W;
     }
     if (n_sum.norm() > 1e-9) v_W_ -= plan_.op.press_speed_m_per_s * n_sum.normalized();
@@ -406,20 +395,9 @@ void ScriptedOperator::make_reading(const Pose& X_WE, double t_s, int hold_cycle
     out_.tremor_p_H.setZero();
     out_.tremor_r_H.setZero();
   }
-  out_.sample.wrench_H.f = inverse_gain(raw_v, in.translation_gain_m_per_s_per_N, in.force_deadband_N);
-  out_.sample.wrench_H.tau = inverse_gain(raw_w, in.rotation_gain_rad_per_s_per_Nm, in.torque_deadband_Nm);
-  out_.sample.buttons = 0;
-}
-
-void apply_events(const OperatorOutput& out, master::KinestheticLoop& loop, world::World& world) {
-  for (const OperatorEvent& e : out.events) {
-    switch (e.kind) {
-      case EventKind::select_mode: loop.modes().select(e.mode); break;
-      case EventKind::grasp: world.grasp(e.object); break;
-      case EventKind::release: world.release(); break;
-      case EventKind::insert: break;
-    }
-  }
+  out_.input.handle.wrench_H.f = inverse_gain(raw_v, in.translation_gain_m_per_s_per_N, in.force_deadband_N);
+  out_.input.handle.wrench_H.tau = inverse_gain(raw_w, in.rotation_gain_rad_per_s_per_Nm, in.torque_deadband_Nm);
+  out_.input.handle.buttons = 0;
 }
 
 }  // namespace teleprog::scripted

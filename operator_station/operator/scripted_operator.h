@@ -13,8 +13,9 @@
 // wrist rate equals the intended one. Tremor (a band-limited hand-position offset, tremor.h) is
 // added on top as a raw hand rate, so the pipeline's smoother filters it as it would a hand's.
 //
-// Step boundaries carry the discrete actions as events for the caller to apply before the loop
-// step (apply_events does it): mode selections, grasp/release, insert requests. Steps complete by
+// Step boundaries carry the discrete actions as events (master::OperatorEvent) in the reading
+// for the station to apply before the loop step: mode selections, grasp/release, insert
+// requests. Steps complete by
 // their goal (pose reached, distance travelled, angle turned) or until-condition (contact with X,
 // contact type Y) and fail on timeout, when exceeding max_distance_m / max_angle_rad, or when a
 // slide/pivot starts without a contact. Each step lasts at least one reading. A slide or pivot
@@ -24,6 +25,7 @@
 //
 // A plain object: no clock (time is counted in loop periods), no thread, no I/O.
 
+#include "operator_station/master/operator_io.h"
 #include "operator_station/master/station_loop.h"
 #include "operator_station/operator/plan.h"
 #include "operator_station/operator/tremor.h"
@@ -33,21 +35,10 @@
 
 namespace teleprog::scripted {
 
-enum class EventKind : std::uint8_t { select_mode, grasp, release, insert };
-const char* to_string(EventKind k);
-
-/// A discrete action at a step boundary. Apply before KinestheticLoop::step of the same cycle.
-struct OperatorEvent {
-  EventKind kind = EventKind::select_mode;
-  filter::Mode mode = filter::Mode::free_general;  ///< select_mode
-  std::string object;                              ///< grasp
-  InsertRequest insert;                            ///< insert (for the command generator)
-  int step = -1;                                   ///< plan step index
-};
-
 struct OperatorOutput {
-  master::HandleSample sample;  ///< the handle reading for this loop cycle
-  std::vector<OperatorEvent> events;
+  /// The handle reading for this loop cycle and the step boundary's events.
+  master::OperatorInput input;
+  int events_step = -1;         ///< the plan step the events belong to (-1: no events)
   bool new_reading = false;     ///< an input-rate tick: a new reading was made this cycle
   int completed_step = -1;      ///< step completed at this cycle's observation (-1: none)
   int failed_step = -1;         ///< step that failed at this cycle's observation (-1: none)
@@ -64,11 +55,11 @@ class ScriptedOperator {
   /// or the configured speeds exceed what the input pipeline passes (its max speeds).
   ScriptedOperator(Plan plan, const master::LoopParams& loop);
 
-  /// One loop cycle (call once per KinestheticLoop::step, before it): observes the station
-  /// state after the last loop step (world pose, held object, contacts in `last`, current
-  /// `mode`) and returns the handle reading and events. New readings are made at the input rate;
-  /// between them the last reading is held and no events are emitted.
-  const OperatorOutput& step(const world::World& world, const world::StepResult& last, filter::Mode mode);
+  /// One loop cycle (call once per station cycle, before it): observes the virtual world after
+  /// the last cycle (E's pose, held object, body poses, contacts, constraints, mode) and returns
+  /// the handle reading and events. New readings are made at the input rate; between them the
+  /// last reading is held and no events are emitted.
+  const OperatorOutput& step(const master::Observation& seen);
 
   /// Index of the step being executed (== plan().steps.size() when done).
   int current_step() const { return current_; }
@@ -98,13 +89,15 @@ class ScriptedOperator {
     std::vector<std::pair<std::pair<int, int>, world::ContactType>> contacts_at_start;
     std::string held_at_start;  // what the world held when the step started
   };
-  void start_step(const world::World& world, const world::StepResult& last, filter::Mode mode);
+  void start_step(const master::Observation& seen);
   /// 1 complete, -1 failed (failure_ set), 0 running.
-  int evaluate_step(const world::World& world, const world::StepResult& last, filter::Mode mode);
-  void intend(const world::World& world, const world::StepResult& last, double dt_reading_s);
+  int evaluate_step(const master::Observation& seen);
+  void intend(const master::Observation& seen, double dt_reading_s);
   void make_reading(const Pose& X_WE, double t_s, int hold_cycles);
   void fail(const std::string& why);
-  bool contact_condition(const Until& u, const world::World& world, const world::StepResult& last) const;
+  /// Appends an event of this cycle's reading, for the current step.
+  master::OperatorEvent& emit(master::OperatorEventKind kind);
+  bool contact_condition(const Until& u, const master::Observation& seen) const;
   int reading_index(long long cycle) const;
 
   Plan plan_;
@@ -122,10 +115,5 @@ class ScriptedOperator {
   bool first_reading_ = true;
   OperatorOutput out_;
 };
-
-/// Applies the events of `out` to the station: select_mode → loop.modes().select, grasp →
-/// world.grasp, release → world.release. Insert requests are left to the caller (the command
-/// generator). @throws std::invalid_argument from World::grasp (unknown or fixed object).
-void apply_events(const OperatorOutput& out, master::KinestheticLoop& loop, world::World& world);
 
 }  // namespace teleprog::scripted

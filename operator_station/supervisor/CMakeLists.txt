@@ -1,1 +1,1 @@
-tp_library(tp_supervisor SOURCES supervisor.cpp PUBLIC_DEPS tp_lang tp_transport)
+tp_library(tp_supervisor SOURCES supervisor.cpp run_summary.cpp PUBLIC_DEPS tp_lang tp_transport)

@@ -3,6 +3,7 @@
 #include "common/lang/wire.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace teleprog::supervisor {
@@ -39,6 +40,14 @@ bool is_final(CommandState state) {
   return state == CommandState::kDone || state == CommandState::kFailed ||
          state == CommandState::kRejected || state == CommandState::kDiscarded ||
          state == CommandState::kDropped;
+}
+
+double retransmit_timeout_for(double round_trip_s) {
+  if (!(round_trip_s >= 0) || !std::isfinite(round_trip_s)) {
+    throw std::invalid_argument("retransmit_timeout_for: round trip must be finite and >= 0, got " +
+                                std::to_string(round_trip_s));
+  }
+  return 2.0 * round_trip_s + 2.0;
 }
 
 bool is_elementary_motion(lang::Op op) {

@@ -66,7 +66,7 @@ struct RemoteError {
 
 struct SupervisorConfig {
   Policy policy = Policy::kTeleprogramming;
-  double retransmit_timeout_s = 10.0;  ///< ~ 2 x one-way delay + margin
+  double retransmit_timeout_s = 10.0;  ///< resend after this long unacknowledged [s] (retransmit_timeout_for)
   std::string source = "station";
   /// Wire size of a message (for the uplink byte count); defaults to the transport estimate.
   std::function<std::size_t(const transport::Message&)> wire_size;
@@ -146,6 +146,12 @@ class Supervisor {
   std::optional<RemoteError> pending_error_;
   SupervisorStats stats_;
 };
+
+/// The retransmit timeout for a link of round trip `round_trip_s` [s]: two round trips plus 2 s of
+/// margin for jitter, the serialisation of what is queued and the workcell's reply. The timeout
+/// when the link is unknown is SupervisorConfig's default.
+/// @throws std::invalid_argument for a negative or non-finite round trip.
+double retransmit_timeout_for(double round_trip_s);
 
 /// True for the constructs that move the robot or the gripper (the "elementary commands" of §2.2
 /// that move-and-wait waits for): Move, Slide, Pivot, Grasp, Release, Insert.

@@ -8,19 +8,19 @@
 //   remote_workcell                              link check only: answers Ping streams
 // Exit status: 0 clean stop / program done, 1 a program command failed or was rejected,
 // 2 bad input (scenario, program, flags).
-#include "common/lang/parser.h"
 #include "common/lang/printer.h"
+#include "common/lang/program_file.h"
 #include "common/log/log.h"
 #include "common/robot/robot_model.h"
+#include "common/runtime/cli.h"
 #include "common/runtime/runtime.h"
 #include "common/scenario/scenario.h"
 #include "common/time/clock.h"
 #include "common/transport/arrival_log.h"
-#include "idl/dds/dds_endpoint.h"
+#include "idl/dds/site.h"
 #include "remote_workcell/app/link_responder.h"
 #include "remote_workcell/app/workcell_runner.h"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -80,20 +80,9 @@ void write_trace(std::ofstream& out, const std::vector<tp::workcell::TraceRow>& 
   }
 }
 
-int run_program(const tp::scenario::Scenario& scenario, const std::string& program_path,
-                const std::string& results_path, const std::string& trace_path, double max_time_s) {
-  std::ifstream in(program_path);
-  if (!in) {
-    std::fprintf(stderr, "remote_workcell: %s: cannot open file\n", program_path.c_str());
-    return 2;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto parsed = tp::lang::parse(text.str(), program_path);
-  if (!parsed.ok()) {
-    for (const auto& d : parsed.diagnostics) std::fprintf(stderr, "%s\n", tp::lang::format(d).c_str());
-    return 2;
-  }
+int run_program(const tp::scenario::Scenario& scenario, const tp::lang::Program& program,
+                const std::string& program_path, const std::string& results_path, const std::string& trace_path,
+                double max_time_s) {
   tp::workcell::WorkcellRunner runner(scenario, scenario.robot.model, runner_options_of(scenario));
   std::ofstream trace;
   if (!trace_path.empty()) {
@@ -103,7 +92,7 @@ int run_program(const tp::scenario::Scenario& scenario, const std::string& progr
     runner.enable_trace(true);
   }
   runner.step(0.2);  // let the arm settle on its servo before the first command
-  for (const auto& stream : parsed.program.streams) {
+  for (const auto& stream : program.streams) {
     std::uint32_t index = 0;
     for (const auto& command : stream.commands) runner.feed(stream.id, index++, command);
   }
@@ -128,111 +117,93 @@ int run_program(const tp::scenario::Scenario& scenario, const std::string& progr
   return all_done ? 0 : 1;
 }
 
+struct Settings {
+  tp::runtime::ProcessOptions process = tp::runtime::ProcessOptions::on_domain(11);
+  double state_rate_hz = 2.0;
+  std::string scenario_path, program_path, results_path, trace_path;
+  double max_time_s = 600.0;
+};
+
+void add_flags(CLI::App& app, Settings& s) {
+  tp::runtime::add_process_flags(app, s.process, tp::runtime::kSiteFlags);
+  app.add_option("--scenario", s.scenario_path, "Scenario YAML: the world the workcell really works in");
+  app.add_option("--program", s.program_path, "Run this command-language program without a station")
+      ->needs("--scenario");
+  app.add_option("--results", s.results_path, "With --program: write per-command results as JSON")->needs("--program");
+  app.add_option("--trace", s.trace_path, "With --program: write flange pose and wrench at the control rate")
+      ->needs("--program");
+  app.add_option("--max-time", s.max_time_s, "With --program: simulated-time limit [s]")->check(CLI::PositiveNumber);
+  app.add_option("--state-rate", s.state_rate_hz, "WorkcellState messages per second")->check(CLI::PositiveNumber);
+}
+
+/// Serves the link in real time: the simulation is stepped to catch up with the steady clock.
+int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenario) {
+  tp::time::HostSteadyClock clock;
+  tp::dds::DdsEndpoint endpoint(tp::dds::site_endpoint("remote_workcell", s.process, tp::transport::Direction::kDownlink));
+  std::unique_ptr<tp::workcell::WorkcellRunner> runner;
+  if (scenario) {
+    tp::workcell::RunnerOptions runner_options = runner_options_of(*scenario);
+    runner_options.state_period_s = 1.0 / s.state_rate_hz;
+    runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
+  }
+  tp::workcell::LinkResponder responder(1.0 / s.state_rate_hz);
+  tp::transport::ArrivalLog arrivals;
+  const double start_s = clock.now_s();
+  const int domain = s.process.domain;
+  tp::log::info("domain {}: waiting for the link emulator", domain);
+  // Publishing before the emulator matched would hand it our history late (transient-local).
+  if (!endpoint.wait_for_peers(s.process.peer_timeout_s)) {
+    tp::log::warn("no link emulator on domain {} after {} s; serving anyway", domain, s.process.peer_timeout_s);
+  }
+  tp::log::info("domain {}: serving{}", domain, scenario ? " scenario " + scenario->source : " the link check");
+  const double sim_origin_s = clock.now_s();
+  while (!tp::runtime::should_stop(s.process, start_s, clock.now_s())) {
+    const double now_s = clock.now_s();
+    for (const auto& message : endpoint.take()) {
+      const double received_s = clock.now_s();
+      arrivals.record(message, received_s);
+      const auto replies = runner ? runner->on_message(message) : responder.on_message(message, received_s);
+      for (const auto& reply : replies) endpoint.publish(reply);
+    }
+    if (runner) {
+      const double behind_s = (now_s - sim_origin_s) - runner->time_s();
+      if (behind_s > runner->physics_dt_s()) {
+        for (auto& message : runner->step(std::min(behind_s, 0.05))) {
+          tp::transport::header_of(message).sent_s = clock.now_s();  // mission (host) clock
+          endpoint.publish(message);
+        }
+      }
+    } else {
+      for (const auto& message : responder.step(now_s)) endpoint.publish(message);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  tp::log::info("stopping");
+  if (!s.process.received_csv.empty()) arrivals.write_csv(s.process.received_csv);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"remote_workcell: the teleprogrammed remote workcell"};
-  int domain = 11;
-  std::string dds_profile = "configs/dds/loopback.xml";
-  double duration_s = 0.0;
-  double state_rate_hz = 2.0;
-  std::string received_csv;
-  std::string log_level = "info";
-  int rt_priority = 0;
-  double peer_timeout_s = 30.0;
-  std::string scenario_path, program_path, results_path, trace_path;
-  double max_time_s = 600.0;
-  app.add_option("--scenario", scenario_path, "Scenario YAML: the world the workcell really works in");
-  app.add_option("--program", program_path, "Run this command-language program without a station")
-      ->needs("--scenario");
-  app.add_option("--results", results_path, "With --program: write per-command results as JSON")
-      ->needs("--program");
-  app.add_option("--trace", trace_path, "With --program: write flange pose and wrench at the control rate")
-      ->needs("--program");
-  app.add_option("--max-time", max_time_s, "With --program: simulated-time limit [s]")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--peer-timeout", peer_timeout_s, "Wait this long for the link emulator before serving")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--domain", domain, "DDS domain of the workcell side (B)")->check(CLI::Range(0, 232));
-  app.add_option("--dds-profile", dds_profile, "Fast DDS XML profiles (default: loopback only)");
-  app.add_option("--duration", duration_s, "Stop after this many seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--state-rate", state_rate_hz, "WorkcellState messages per second")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--received-csv", received_csv, "Write every received message (topic, seq, times) here");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
-  app.add_option("--rt-priority", rt_priority,
-                 "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
-      ->check(CLI::Range(0, 99));
-  CLI11_PARSE(app, argc, argv);
+  Settings s;
+  add_flags(app, s);
+  if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
 
   std::optional<tp::scenario::Scenario> scenario;
+  std::optional<tp::lang::Program> program;
   try {
-    tp::log::set_component("workcell");
-    tp::log::set_level(log_level);
-    if (!scenario_path.empty()) scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(scenario_path));
-    if (!program_path.empty()) return run_program(*scenario, program_path, results_path, trace_path, max_time_s);
+    tp::runtime::start_process("workcell", s.process);
+    if (!s.scenario_path.empty()) scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(s.scenario_path));
+    if (!s.program_path.empty()) program = tp::lang::load_program_file(s.program_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "remote_workcell: %s\n", e.what());
     return 2;
   }
-
   try {
-    tp::runtime::install_stop_handlers();
-    if (rt_priority > 0 && !tp::runtime::try_realtime_priority(rt_priority)) {
-      tp::log::warn("cannot run under SCHED_FIFO priority {}; timing may suffer under load", rt_priority);
-    }
-    tp::time::HostSteadyClock clock;
-    tp::dds::EndpointOptions options;
-    options.domain_id = domain;
-    options.participant_name = "remote_workcell";
-    options.profiles_file = tp::runtime::find_project_file(dds_profile);
-    options.publish = tp::dds::topics_of(tp::transport::Direction::kDownlink);
-    options.subscribe = tp::dds::topics_of(tp::transport::Direction::kUplink);
-    options.subscribe.push_back(tp::transport::Topic::kLinkStatistics);
-    tp::dds::DdsEndpoint endpoint(options);
-    std::unique_ptr<tp::workcell::WorkcellRunner> runner;
-    if (scenario) {
-      tp::workcell::RunnerOptions runner_options = runner_options_of(*scenario);
-      runner_options.state_period_s = 1.0 / state_rate_hz;
-      runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
-    }
-    tp::workcell::LinkResponder responder(1.0 / state_rate_hz);
-    tp::transport::ArrivalLog arrivals;
-    const double start_s = clock.now_s();
-    tp::log::info("domain {}: waiting for the link emulator", domain);
-    // Publishing before the emulator matched would hand it our history late (transient-local).
-    if (!endpoint.wait_for_peers(peer_timeout_s)) {
-      tp::log::warn("no link emulator on domain {} after {} s; serving anyway", domain, peer_timeout_s);
-    }
-    tp::log::info("domain {}: serving{}", domain, scenario ? " scenario " + scenario->source : " the link check");
-    // The simulation runs in real time: it is stepped to catch up with the steady clock.
-    const double sim_origin_s = clock.now_s();
-    while (!tp::runtime::stop_requested()) {
-      const double now_s = clock.now_s();
-      if (duration_s > 0 && now_s - start_s >= duration_s) break;
-      for (const auto& message : endpoint.take()) {
-        const double received_s = clock.now_s();
-        arrivals.record(message, received_s);
-        const auto replies = runner ? runner->on_message(message) : responder.on_message(message, received_s);
-        for (const auto& reply : replies) endpoint.publish(reply);
-      }
-      if (runner) {
-        const double behind_s = (now_s - sim_origin_s) - runner->time_s();
-        if (behind_s > runner->physics_dt_s()) {
-          for (auto& message : runner->step(std::min(behind_s, 0.05))) {
-            tp::transport::header_of(message).sent_s = clock.now_s();  // mission (host) clock
-            endpoint.publish(message);
-          }
-        }
-      } else {
-        for (const auto& message : responder.step(now_s)) endpoint.publish(message);
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    tp::log::info("stopping");
-    if (!received_csv.empty()) arrivals.write_csv(received_csv);
-    return 0;
+    if (program) return run_program(*scenario, *program, s.program_path, s.results_path, s.trace_path, s.max_time_s);
+    return serve(s, scenario);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "remote_workcell: %s\n", e.what());
     return 2;

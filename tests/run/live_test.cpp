@@ -8,7 +8,7 @@
 #include "operator_station/app/live_session.h"
 #include "common/time/clock.h"
 #include "link_emulator/link/in_memory_link.h"
-#include "link_emulator/link/profile.h"
+#include "common/link_profile/link_profile.h"
 #include "remote_workcell/app/workcell_runner.h"
 #include "tools/run/run.h"
 

@@ -1,6 +1,5 @@
-# teleprog run: a scenario's teleprogram end to end, in one process on a simulated clock (the
-# in-memory link) or as the three real processes over DDS.
-tp_library(tp_run SOURCES run.cpp
-  PUBLIC_DEPS tp_station_app tp_link
-  PRIVATE_DEPS tp_workcell_app tp_cmdgen tp_link tp_dds tp_scenario tp_lang tp_runtime tp_time tp_log
-    nlohmann_json::nlohmann_json)
+# teleprog run: a scenario's teleprogram end to end, in one process on a simulated clock (rig.h:
+# the in-memory link) or as the three real processes over DDS.
+tp_library(tp_run SOURCES rig.cpp run.cpp
+  PUBLIC_DEPS tp_station_app tp_link_profile tp_scenario
+  PRIVATE_DEPS tp_workcell_app tp_cmdgen tp_link tp_dds tp_lang tp_runtime tp_time tp_log)

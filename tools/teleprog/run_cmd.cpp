@@ -18,30 +18,12 @@ struct RunArgs {
   std::string log_level = "info";
 };
 
-void print_summary(const teleprog::station::RunReport& r) {
-  const auto& s = r.summary;
-  std::printf("%s %s over %s (%s, %s): %s\n", r.scenario.c_str(), r.policy.c_str(), r.link_profile.c_str(),
-              r.mode.c_str(), ("seed " + std::to_string(r.seed)).c_str(),
-              s.success ? "success" : ("FAILED: " + s.failure_reason).c_str());
-  std::printf("  task time %.2f s, operator time %.2f s, one-way delay %.2f s\n", s.task_time_s,
-              s.operator_time_s, r.one_way_delay_s);
-  std::printf("  %llu commands in %llu streams, %llu executed, %llu errors, %llu recoveries\n",
-              static_cast<unsigned long long>(s.stats.commands_sent),
-              static_cast<unsigned long long>(s.stats.streams_sent),
-              static_cast<unsigned long long>(s.stats.commands_executed),
-              static_cast<unsigned long long>(s.stats.errors_detected),
-              static_cast<unsigned long long>(s.stats.recoveries));
-  std::printf("  uplink %llu B, downlink %llu B, wall time %.2f s\n",
-              static_cast<unsigned long long>(s.stats.uplink_bytes),
-              static_cast<unsigned long long>(r.downlink_bytes), r.wall_time_s);
-}
-
 teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* run = app.add_subcommand("run", "Run a scenario's teleprogram end to end and write its report");
   run->add_option("--scenario", args->options.scenario, "Scenario YAML")->required();
   run->add_option("--link", args->options.link, "Link profile YAML")->required();
-  run->add_option("--program", args->options.program, "Teleprogram (default: the scenario's .tp)");
+  run->add_option("--program", args->options.program, "Teleprogram (default: the scenario's program:)");
   run->add_option("--policy", args->options.policy, "teleprogramming or move-and-wait")
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
@@ -60,7 +42,7 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
     teleprog::log::set_level(args->log_level);
     const auto report = teleprog::run::run_scenario(args->options);
     teleprog::station::write_report(args->report, report);
-    print_summary(report);
+    std::fputs(teleprog::station::summary_text(report).c_str(), stdout);
     std::printf("  report: %s\n", args->report.c_str());
     teleprog::cli::set_exit_code(report.summary.success ? 0 : 1);
   });

@@ -1,11 +1,11 @@
-#include "operator_station/app/arm_guard.h"
+#include "operator_station/session/arm_guard.h"
 
 #include "common/robot/kinematics.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-namespace teleprog::station {
+namespace teleprog::session {
 namespace {
 
 slave::SlaveParams guard_params(const ArmGuardOptions& o) {
@@ -79,4 +79,4 @@ master::GuardVerdict ArmGuard::follow(const geometry::Pose& X_WE) {
   return v;
 }
 
-}  // namespace teleprog::station
+}  // namespace teleprog::session

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-namespace teleprog::station {
+namespace teleprog::session {
 
 struct ArmGuardOptions {
   world::WorldParams world;
@@ -51,4 +51,4 @@ class ArmGuard final : public master::MotionGuard {
   slave::VirtualSlave slave_;
 };
 
-}  // namespace teleprog::station
+}  // namespace teleprog::session

@@ -1,4 +1,4 @@
-#include "link_emulator/link/profile.h"
+#include "common/link_profile/link_profile.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,0 +1,63 @@
+#pragma once
+// Command-line handling every executable shares (CLI11; include from main files only: CLI11 costs
+// ~11 s of compile time per translation unit). Bad flags exit with the project's status for bad
+// input, 2, never CLI11's own codes.
+
+#include "common/runtime/process.h"
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+
+namespace teleprog::runtime {
+
+/// Which of the shared flags an executable takes.
+enum ProcessFlags : unsigned {
+  kDomainFlag = 1u << 0,        ///< --domain (the sites; the emulator has two)
+  kDdsFlags = 1u << 1,          ///< --dds-profile
+  kLogFlags = 1u << 2,          ///< --log-level, --rt-priority
+  kDurationFlag = 1u << 3,      ///< --duration
+  kPeerTimeoutFlag = 1u << 4,   ///< --peer-timeout
+  kReceivedCsvFlag = 1u << 5,   ///< --received-csv
+  kSiteFlags = 0x3Fu,           ///< all of them
+};
+
+inline void add_process_flags(CLI::App& app, ProcessOptions& o, unsigned flags) {
+  if (flags & kDomainFlag) app.add_option("--domain", o.domain, "DDS domain of this site")->check(CLI::Range(0, 232));
+  if (flags & kDdsFlags) app.add_option("--dds-profile", o.dds_profile, "Fast DDS XML profiles (default: loopback only)");
+  if (flags & kLogFlags) {
+    app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, critical, off")
+        ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+    app.add_option("--rt-priority", o.rt_priority, "Run under SCHED_FIFO with this priority (1-99; 0: normal scheduling)")
+        ->check(CLI::Range(0, 99));
+  }
+  if (flags & kDurationFlag) {
+    app.add_option("--duration", o.duration_s, "Stop after this many seconds (0: when done or stopped)")
+        ->check(CLI::NonNegativeNumber);
+  }
+  if (flags & kPeerTimeoutFlag) {
+    app.add_option("--peer-timeout", o.peer_timeout_s, "Give up waiting for the other processes after this long [s]")
+        ->check(CLI::PositiveNumber);
+  }
+  if (flags & kReceivedCsvFlag) {
+    app.add_option("--received-csv", o.received_csv, "Write every received message (topic, seq, times) here");
+  }
+}
+
+/// Parses argv. Returns the exit status when the process must stop now: 0 after --help, 2 after a
+/// bad flag (CLI11 prints which and why); nullopt when parsed.
+inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return std::nullopt;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+}
+
+}  // namespace teleprog::runtime

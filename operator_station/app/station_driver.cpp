@@ -1,0 +1,151 @@
+#include "operator_station/app/station_driver.h"
+
+#include "common/scenario/scenario.h"
+#include "operator_station/master/loop_config.h"
+#include "operator_station/operator/plan.h"
+#include "operator_station/operator/scripted_client.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace teleprog::station {
+namespace {
+
+/// A written teleprogram behind the Station interface.
+class ProgramStation final : public Station {
+ public:
+  ProgramStation(const lang::Program& program, ProgramSessionConfig config) : session_(program, std::move(config)) {}
+  void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
+  std::vector<transport::Message> tick(double now_s) override { return session_.poll(now_s); }
+  bool done() const override { return session_.done(); }
+  supervisor::RunSummary summary() const override { return session_.summary(); }
+  const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
+  std::vector<SentStream> take_streams() override { return session_.take_streams(); }
+  std::optional<supervisor::RemoteError> take_error() override { return session_.take_error(); }
+
+ private:
+  ProgramSession session_;
+};
+
+/// The live session with the scripted operator of a scenario's plan as its client.
+class ScriptedStation final : public Station {
+ public:
+  ScriptedStation(session::SessionModel model, session::SessionConfig config, scripted::ScriptedClient client)
+      : session_(std::move(model), std::move(config)), client_(std::move(client)) {}
+
+  void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
+
+  std::vector<transport::Message> tick(double now_s) override {
+    std::vector<transport::Message> out;
+    collect(session_.poll(now_s), out);
+    while (session_.cycle_due(now_s)) collect(session_.step(client_.input(session_.output(), now_s)), out);
+    return out;
+  }
+
+  bool done() const override { return session_.done(); }
+  supervisor::RunSummary summary() const override { return session_.summary(); }
+  const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
+  std::vector<SentStream> take_streams() override {
+    std::vector<SentStream> out;
+    out.swap(streams_);
+    return out;
+  }
+  std::optional<supervisor::RemoteError> take_error() override {
+    auto e = std::move(error_);
+    error_.reset();
+    return e;
+  }
+  const session::StationSession* live() const override { return &session_; }
+
+ private:
+  void collect(const session::SessionOutput& o, std::vector<transport::Message>& out) {
+    out.insert(out.end(), o.uplink.begin(), o.uplink.end());
+    for (const auto& s : o.streams) {
+      if (s.id != 0) streams_.push_back(SentStream{s.id, s.first_seq, s.stream.commands});
+    }
+    if (o.remote_error) error_ = o.remote_error;
+  }
+
+  session::StationSession session_;
+  scripted::ScriptedClient client_;
+  std::vector<SentStream> streams_;
+  std::optional<supervisor::RemoteError> error_;
+};
+
+/// The station loop for a scripted plan: at least the plan's input rate (seed §10.1: 30 Hz), a
+/// device workspace with room for the plan's motions (the scripted operator does not reindex) and
+/// a wide twist range; the scenario's `station:` section (docs/station_params.md) overrides any.
+master::LoopParams scripted_loop(const scenario::Scenario& s, const scripted::Plan& plan) {
+  constexpr double kLoopRate_Hz = 30.0;
+  master::LoopParams p;
+  p.period_s = 1.0 / std::max(kLoopRate_Hz, plan.op.input_rate_hz);
+  p.device.half_extents_m = geometry::Vector3(0.6, 0.6, 0.6);
+  p.device.max_twist_rad = 2.0;
+  return s.station ? master::load_loop_params(*s.station, p) : p;
+}
+
+std::unique_ptr<Station> scripted_station(const scenario::Scenario& s, const StationOptions& o) {
+  scripted::Plan plan = scripted::load_plan(*s.plan);
+  session::SessionModel model = session::model_of(s);
+  session::SessionConfig config;
+  config.site.loop = scripted_loop(s, plan);
+  config.site.gripper_opening_m = model.gripper_opening_m;
+  config.supervisor = o.supervisor;
+  config.environment_timeout_s = o.environment_timeout_s;
+  world::Scene with_tool = model.scene;
+  with_tool.objects.push_back(session::tool_object(model.gripper_opening_m, model.X_WE0));
+  scripted::check_plan(plan, with_tool);
+  scripted::ScriptedClient client(std::move(plan), config.site.loop);
+  return std::make_unique<ScriptedStation>(std::move(model), std::move(config), std::move(client));
+}
+
+}  // namespace
+
+StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
+                           std::function<std::size_t(const transport::Message&)> wire_size) {
+  StationOptions o;
+  o.supervisor.policy = supervisor::policy_from_name(policy);
+  if (link) {
+    const double round_trip_s = link->uplink.delay_s + link->downlink.delay_s;
+    o.supervisor.retransmit_timeout_s = supervisor::retransmit_timeout_for(round_trip_s);
+    o.environment_timeout_s = o.supervisor.retransmit_timeout_s;
+  }
+  o.supervisor.wire_size = std::move(wire_size);
+  return o;
+}
+
+std::unique_ptr<Station> make_station(const scenario::Scenario& scenario, const std::optional<lang::Program>& program,
+                                      const StationOptions& options) {
+  if (program) {
+    ProgramSessionConfig config;
+    config.supervisor = options.supervisor;
+    config.operator_speed_m_per_s = options.operator_speed_m_per_s;
+    return std::make_unique<ProgramStation>(*program, config);
+  }
+  if (!scenario.plan) {
+    throw std::invalid_argument(scenario.source +
+                                ": the scenario has no plan: section and no program was given (name one with "
+                                "program: in the scenario or --program)");
+  }
+  return scripted_station(scenario, options);
+}
+
+void Station::fill(RunReport& report) const {
+  report.summary = summary();
+  if (const session::StationSession* s = live()) {
+    const session::SessionFigures f = s->figures();
+    report.unwanted_collisions = f.unwanted_collisions;
+    report.arm_refusals = f.arm_refusals;
+    report.max_penetration_m = f.max_penetration_m;
+  }
+}
+
+void fill_final_pose(const Station& station, const geometry::Pose& X_WE_remote, RunReport& report) {
+  const session::StationSession* s = station.live();
+  if (s == nullptr) return;
+  const geometry::Pose& X_WE = s->output().seen.X_WE;
+  report.final_pose_error_m = geometry::translation_distance(X_WE, X_WE_remote);
+  report.final_pose_error_rad = geometry::rotation_angle(X_WE, X_WE_remote);
+}
+
+}  // namespace teleprog::station

@@ -1,0 +1,164 @@
+#pragma once
+// The operator station's live session (seed §3.1, §4.3-§4.10, §8): the operator works in the
+// virtual copy of the remote site (virtual_site.h) through the kinesthetic loop, the command
+// generator turns every cycle into symbolic command streams, the supervisor sends and tracks them,
+// and on a remote error the session holds the operator, corrects the model from the workcell's
+// sensed environment, rolls the virtual world back to the remote's state and lets the operator
+// restart the failed task step.
+//
+// Whoever the operator is — a scenario's scripted plan, a person at the browser, a test — she is a
+// client of this one API: every cycle she reads output() and gives one SessionInput; the transport
+// side is receive() for every downlink message and poll() for what to send.
+//
+//   session::StationSession s(model, config);
+//   for each tick at mission time now:
+//     for (const auto& m : endpoint.take()) s.receive(m, now);
+//     publish(s.poll(now).uplink);
+//     while (s.cycle_due(now)) publish(s.step(client.input(s.output(), now)).uplink);
+//
+// Frames. W is the scenario's world (the same W as the workcell's); B (the language's KB) is the
+// robot base, X_WB from the scenario's robot section; E is the slave end effector the operator
+// commands, DH frame 6 of the PUMA 560 (the language's T6, the workcell's reported X_WE). The
+// command generator is fed samples expressed in B, because the language's LabelVector and
+// CreateFrame values are read by the workcell in KB.
+//
+// Model updates. An EnvironmentUpdate's object poses are staged and applied before the next cycle
+// in which the virtual tool touches nothing (moving a surface under an ongoing contact would break
+// the operator's contact motion; the remote's compliance absorbs the difference there), and at once
+// in a rollback (model_updates.h says which updates are stale).
+//
+// A plain step object on injected time: no clock, thread or I/O (logging aside).
+
+#include "common/robot/robot_model.h"
+#include "operator_station/session/model_updates.h"
+#include "operator_station/session/session_io.h"
+#include "operator_station/session/virtual_site.h"
+#include "operator_station/supervisor/run_summary.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace teleprog::scenario {
+struct Scenario;
+}
+
+namespace teleprog::session {
+
+/// The session's immutable start: the operator's model and where the arm starts.
+struct SessionModel {
+  world::Scene scene;      ///< the operator's model of the remote site (no object named kToolName)
+  robot::RobotModel robot; ///< with its base X_WB
+  robot::Joints q0 = robot::Joints::Zero();    ///< the arm at the start
+  geometry::Pose X_WE0 = geometry::Pose::Identity();  ///< E at the start (the workcell's)
+  double gripper_opening_m = 0.06;             ///< the fingers' opening
+};
+
+/// The model of a scenario, as the workcell starts: its scene (`scene:`), robot, initial
+/// configuration (else robot::default_start_configuration) and gripper opening.
+/// @throws config::Error from the scene (FILE:LINE:COL: field: reason).
+SessionModel model_of(const scenario::Scenario& scenario);
+
+struct SessionConfig {
+  SiteParams site;                         ///< world, loop and gripper
+  cmdgen::GeneratorConfig generator;
+  supervisor::SupervisorConfig supervisor;
+  int max_recoveries = 3;                  ///< remote errors recovered before giving up (abort)
+  double environment_timeout_s = 10.0;     ///< resend the environment request after this long [s]
+};
+
+class StationSession {
+ public:
+  /// @throws std::invalid_argument for a negative max_recoveries or a non-positive timeout, from
+  /// VirtualSite (reserved tool name, the arm cannot start at q0) and from the generator's and
+  /// supervisor's configurations.
+  StationSession(SessionModel model, SessionConfig config);
+  ~StationSession();
+  StationSession(const StationSession&) = delete;
+  StationSession& operator=(const StationSession&) = delete;
+
+  /// A downlink message at mission time now_s: statuses and workcell states go to the
+  /// supervisor, EnvironmentUpdates correct the model, Alerts are reported by the next poll().
+  void receive(const transport::Message& message, double now_s);
+  /// The link side at now_s: recovery progress (holding the operator, the environment request,
+  /// the rollback) and what the supervisor sends (output's uplink). The first call starts the
+  /// session's clock.
+  const SessionOutput& poll(double now_s);
+  /// A loop cycle is due at now_s (step() must then be called with the operator's input).
+  bool cycle_due(double now_s) const;
+  /// Mission time of the next cycle.
+  double next_cycle_s() const;
+  /// One Cartesian cycle at next_cycle_s(): the operator's events and handle reading, the loop,
+  /// the generator, the supervisor. Precondition: cycle_due(input.now_s).
+  /// @throws std::logic_error when no cycle is due.
+  const SessionOutput& step(const SessionInput& input);
+  /// The output of the last poll() or step().
+  const SessionOutput& output() const { return out_; }
+
+  /// The task is finished, the last stream flushed and every command after the last recovery
+  /// confirmed; or the session failed for good.
+  bool done() const;
+  supervisor::RunSummary summary() const;
+  SessionFigures figures() const;
+  /// The model's objects now (the tool excluded).
+  const world::Scene& model() const { return site_.model(); }
+  /// Every command the supervisor tracks, in seq order.
+  const std::vector<supervisor::TrackedCommand>& commands() const { return supervisor_.commands(); }
+
+ private:
+  void begin_call();
+  void run_cycle(const SessionInput& in);
+  void apply_events(const SessionInput& in);
+  void generate(const SessionInput& in, const VirtualSite::CycleResult& cycle);
+  void note_refusal(const SessionInput& in, const VirtualSite::CycleResult& cycle);
+  void trace_contacts(double t_s, int step_id) ;
+  std::uint64_t next_seq() const;
+  void submit(cmdgen::GeneratedStream stream, double now_s);
+  void begin_recovery(const supervisor::RemoteError& error, double now_s);
+  void finish_recovery(double now_s);
+  void roll_back_to(int step_id);
+  transport::OperatorControl environment_request(double now_s) const;
+  int step_at(double t_s) const;
+  void refresh();
+  void apply_staged_poses();
+  void record_changes();
+
+  SessionConfig config_;
+  SessionModel model_;
+  VirtualSite site_;
+  cmdgen::CommandGenerator gen_;
+  supervisor::Supervisor supervisor_;
+  ModelUpdates updates_;
+  SessionOutput out_;
+  std::vector<transport::Alert> received_alerts_;  // since the last poll
+  bool site_changed_ = true;  // the virtual world changed since out_.seen was filled
+
+  Phase phase_ = Phase::kRunning;
+  double start_s_ = -1;
+  double t_loop_s_ = 0;       // mission time of the last loop cycle
+  double task_done_s_ = -1;
+  double last_sample_s_ = -1;
+  int last_step_id_ = 0;
+  std::map<int, Grip> grip_at_step_;              // what the hand held when each step began
+  std::map<int, StepMark> marks_;                 // each step's mark, as first given
+  std::vector<std::pair<double, int>> sample_steps_;  // (t_s, step id) per sample
+  std::map<std::uint64_t, int> stream_step_;      // stream id -> step at its end
+  std::optional<supervisor::RemoteError> error_;  // the error being recovered
+  double env_request_s_ = -1;                     // the unanswered request's time (-1: answered)
+  int recoveries_ = 0;
+  std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed or dropped
+  std::optional<std::string> failure_;
+  SessionFigures figures_;
+  bool refusing_ = false;
+  std::string traced_contacts_;  // the last contacts trace_contacts logged
+  struct Seen {  // a tracked command as the last output reported it
+    supervisor::CommandState state;
+    double sent_s, started_s, finished_s;
+  };
+  std::vector<Seen> reported_commands_;
+  std::size_t first_open_ = 0;  // commands before this were final when last reported
+};
+
+}  // namespace teleprog::session

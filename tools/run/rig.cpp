@@ -1,0 +1,116 @@
+#include "tools/run/rig.h"
+
+#include "common/time/clock.h"
+#include "idl/dds/dds_endpoint.h"
+#include "link_emulator/link/in_memory_link.h"
+#include "remote_workcell/app/workcell_runner.h"
+#include "remote_workcell/sim/workcell_sim.h"
+
+#include <algorithm>
+
+namespace teleprog::run {
+
+double state_period_s(const link::LinkProfile& p) {
+  // Sparse state (§4.8) must leave the downlink to statuses: at most a fifth of a slow link's
+  // bandwidth (a state message is ~230 B on the wire), and never more often than 2 Hz.
+  constexpr double kStateBits = 8.0 * (230 + 16);
+  if (p.downlink.bandwidth_bps <= 0) return 0.5;
+  return std::max(0.5, 5.0 * kStateBits / p.downlink.bandwidth_bps);
+}
+
+struct InProcessRig::Parts {
+  Parts(const link::LinkProfile& profile, std::uint64_t seed)
+      : clock(0.0), channel(profile, seed, clock, &dds::serialized_size) {}
+  time::SimulatedClock clock;
+  link::InMemoryLink channel;
+};
+
+namespace {
+
+workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile) {
+  workcell::RunnerOptions o;
+  if (s.robot.initial_given) o.q0 = s.robot.q0;
+  o.state_period_s = state_period_s(profile);
+  return o;
+}
+
+}  // namespace
+
+InProcessRig::InProcessRig(const scenario::Scenario& scenario, const link::LinkProfile& profile,
+                           station::Station& station, RigOptions options)
+    : scenario_(scenario),
+      station_(station),
+      options_(std::move(options)),
+      parts_(std::make_unique<Parts>(profile, options_.seed)),
+      workcell_(std::make_unique<workcell::WorkcellRunner>(scenario, scenario.robot.model,
+                                                           runner_options(scenario, profile))) {}
+
+InProcessRig::~InProcessRig() = default;
+
+double InProcessRig::now_s() const { return parts_->clock.now_s(); }
+
+bool InProcessRig::tick() {
+  transport::Endpoint& to_station = parts_->channel.station();
+  transport::Endpoint& to_workcell = parts_->channel.workcell();
+  const double now_s = parts_->clock.now_s();
+  for (const auto& m : to_station.take()) {
+    downlink_bytes_ += dds::serialized_size(m);
+    // As the station process does: start once a workcell state came through the link.
+    link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
+    station_.receive(m, now_s);
+  }
+  if (link_up_ && station_.done()) return true;  // before the workcell steps on
+  if (link_up_) {
+    for (const auto& m : station_.tick(now_s)) to_station.publish(m);
+    for (const auto& s : station_.take_streams()) {
+      if (options_.on_stream) options_.on_stream(s);
+    }
+    if (auto e = station_.take_error()) errors_.push_back(std::move(*e));
+  }
+  for (const auto& m : to_workcell.take()) {
+    for (const auto& reply : workcell_->on_message(m)) to_workcell.publish(reply);
+  }
+  for (const auto& m : workcell_->step(workcell_->physics_dt_s())) to_workcell.publish(m);
+  parts_->clock.advance_to(workcell_->time_s());
+  return false;
+}
+
+bool InProcessRig::run(double max_time_s) {
+  const double wall_start_s = time::SteadyClock::steady_now_s();
+  bool done = false;
+  while (!done && parts_->clock.now_s() < max_time_s) done = tick();
+  wall_s_ += time::SteadyClock::steady_now_s() - wall_start_s;
+  return done;
+}
+
+station::RunReport InProcessRig::report() const {
+  station::RunReport report;
+  station_.fill(report);
+  report.downlink_bytes = downlink_bytes_;
+  if (const session::StationSession* live = station_.live()) {
+    station::fill_final_pose(station_, workcell_->observe().X_WE, report);
+    // The operator's model of every movable object against where it really is.
+    report.final_object_errors.emplace();
+    const master::Observation& seen = live->output().seen;
+    for (const auto& object : live->model().objects) {
+      if (object.fixed) continue;
+      const int b = seen.find_body(object.name);
+      const auto truth = workcell_->simulation().object(object.name);
+      if (b < 0 || !truth) continue;  // absent in truth
+      const geometry::Pose& X_WO_model = seen.X_WO[static_cast<std::size_t>(b)];
+      station::ObjectError e;
+      e.object = object.name;
+      e.position_error_m = geometry::translation_distance(X_WO_model, truth->X_WO);
+      e.orientation_error_rad = geometry::rotation_angle(X_WO_model, truth->X_WO);
+      for (int i = 0; i < 3; ++i) {
+        e.model_xyz_m[static_cast<std::size_t>(i)] = X_WO_model.translation()(i);
+        e.true_xyz_m[static_cast<std::size_t>(i)] = truth->X_WO.translation()(i);
+      }
+      report.final_object_errors->push_back(e);
+    }
+  }
+  report.wall_time_s = wall_s_;
+  return report;
+}
+
+}  // namespace teleprog::run

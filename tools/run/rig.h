@@ -1,0 +1,74 @@
+#pragma once
+// The in-process rig: a station (a written program or a live session with its operator), the
+// in-memory link with the emulator's model and seed, and the workcell runner, in one process on a
+// simulated clock stepped at the workcell's physics rate (1 ms), as fast as the CPU allows. Used by
+// `teleprog run --mode in-process`, the experiments and the tests; the same inputs and seed give
+// the same report, wall time aside.
+//
+//   run::InProcessRig rig(scenario, profile, *station, {.seed = 1});
+//   rig.run(900.0);
+//   station::RunReport r = rig.report();   // summary, bytes, virtual-world figures, object errors
+
+#include "common/link_profile/link_profile.h"
+#include "common/scenario/scenario.h"
+#include "operator_station/app/report.h"
+#include "operator_station/app/station_driver.h"
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace teleprog::workcell {
+class WorkcellRunner;
+}
+
+namespace teleprog::run {
+
+struct RigOptions {
+  std::uint64_t seed = 1;  ///< the link's draws
+  /// Called with every stream the station submits (for --commands-out).
+  std::function<void(const station::SentStream&)> on_stream;
+};
+
+/// The workcell's state period for a link: sparse enough to leave a slow downlink to the
+/// statuses (at most a fifth of its bandwidth), never faster than 2 Hz.
+double state_period_s(const link::LinkProfile& profile);
+
+class InProcessRig {
+ public:
+  /// @throws std::invalid_argument from the link model or the workcell (bad scenario, q0).
+  InProcessRig(const scenario::Scenario& scenario, const link::LinkProfile& profile, station::Station& station,
+               RigOptions options = {});
+  ~InProcessRig();
+  InProcessRig(const InProcessRig&) = delete;
+  InProcessRig& operator=(const InProcessRig&) = delete;
+
+  /// Runs until the station is done or the mission time reaches max_time_s; true when done.
+  bool run(double max_time_s);
+  /// The report's measured fields: the station's (summary, virtual-world figures), bytes, the
+  /// final pose and object errors against the workcell's truth, wall time. The caller fills in
+  /// what names the run (scenario, program, link, policy, mode, seed).
+  station::RunReport report() const;
+
+  double now_s() const;
+  const workcell::WorkcellRunner& workcell() const { return *workcell_; }
+  /// Every remote error the station took, in order.
+  const std::vector<supervisor::RemoteError>& errors() const { return errors_; }
+
+ private:
+  /// One physics step of the workcell with the link and the station around it; true when the
+  /// station is done (checked once the messages due now reached it, before the workcell steps).
+  bool tick();
+  struct Parts;
+  const scenario::Scenario& scenario_;
+  station::Station& station_;
+  RigOptions options_;
+  std::unique_ptr<Parts> parts_;
+  std::unique_ptr<workcell::WorkcellRunner> workcell_;
+  std::vector<supervisor::RemoteError> errors_;
+  std::uint64_t downlink_bytes_ = 0;
+  bool link_up_ = false;
+  double wall_s_ = 0;
+};
+
+}  // namespace teleprog::run
