@@ -70,12 +70,27 @@ struct Sample {
   std::size_t constraints;
 };
 
-/// World + loop + operator, run cycle by cycle: operator.step -> apply_events -> loop.step.
+/// Applies the events of a reading as the station session does: select_mode to the loop's mode
+/// controller, grasp and release to the world (the session's tool handling aside).
+inline void apply_events(const master::OperatorInput& in, master::KinestheticLoop& loop, world::World& world) {
+  for (const master::OperatorEvent& e : in.events) {
+    switch (e.kind) {
+      case master::OperatorEventKind::select_mode: loop.modes().select(e.mode); break;
+      case master::OperatorEventKind::grasp: world.grasp(e.object); break;
+      case master::OperatorEventKind::release: world.release(); break;
+      case master::OperatorEventKind::insert: break;
+    }
+  }
+}
+
+/// World + loop + operator, run cycle by cycle: observe -> operator.step -> apply_events ->
+/// loop.step.
 struct Rig {
   std::unique_ptr<world::World> world;
   std::unique_ptr<master::KinestheticLoop> loop;
   ScriptedOperator op;
   std::vector<Sample> log;
+  master::Observation seen;
 
   Rig(std::unique_ptr<world::World> w, Plan plan, const master::LoopParams& p = loop_params())
       : world(std::move(w)), loop(std::make_unique<master::KinestheticLoop>(*world, p)), op(std::move(plan), p) {}
@@ -88,9 +103,10 @@ struct Rig {
   }
 
   void cycle() {
-    const OperatorOutput& out = op.step(*world, loop->last_world(), loop->modes().mode());
-    apply_events(out, *loop, *world);
-    loop->step(out.sample);
+    master::observe(*world, loop->last_world(), loop->modes().mode(), seen);
+    const OperatorOutput& out = op.step(seen);
+    apply_events(out.input, *loop, *world);
+    loop->step(out.input.handle);
     log.push_back({op.time_s(), world->X_WE(), out, loop->modes().mode(), loop->last_world().constraints.size()});
   }
 

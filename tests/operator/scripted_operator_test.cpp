@@ -165,8 +165,8 @@ TEST(ScriptedOperator, IsDeterministicForASeed) {
   const auto a = run(plan), b = run(plan);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a[k].out.sample.wrench_H.f, b[k].out.sample.wrench_H.f) << "cycle " << k;
-    ASSERT_EQ(a[k].out.sample.wrench_H.tau, b[k].out.sample.wrench_H.tau) << "cycle " << k;
+    ASSERT_EQ(a[k].out.input.handle.wrench_H.f, b[k].out.input.handle.wrench_H.f) << "cycle " << k;
+    ASSERT_EQ(a[k].out.input.handle.wrench_H.tau, b[k].out.input.handle.wrench_H.tau) << "cycle " << k;
     ASSERT_TRUE(a[k].X_WE.isApprox(b[k].X_WE, 0.0)) << "cycle " << k;
   }
   std::string other = plan;
@@ -174,7 +174,7 @@ TEST(ScriptedOperator, IsDeterministicForASeed) {
   const auto c = run(other);
   double diff = 0;
   for (std::size_t k = 0; k < std::min(a.size(), c.size()); ++k) {
-    diff = std::max(diff, (a[k].out.sample.wrench_H.f - c[k].out.sample.wrench_H.f).norm());
+    diff = std::max(diff, (a[k].out.input.handle.wrench_H.f - c[k].out.input.handle.wrench_H.f).norm());
   }
   EXPECT_GT(diff, 0.01);  // newtons: the tremor differs
 }
@@ -215,8 +215,9 @@ TEST(ScriptedOperator, ApproachSlideUntilTheWallAndReleaseRunsToCompletion) {
   EXPECT_LE(not_sliding, 1);  // the wall contact, seen at the next reading
   EXPECT_GT(slide_done - first_slide, 100u);  // ~0.25 m at 0.05 m/s = 5 s = 150 cycles
   bool selected = false;
-  for (const auto& e : rig.log[first_slide].out.events) {
-    selected = selected || (e.kind == EventKind::select_mode && e.step == 1 && e.mode == filter::Mode::slide);
+  for (const auto& e : rig.log[first_slide].out.input.events) {
+    selected = selected || (e.kind == master::OperatorEventKind::select_mode && rig.log[first_slide].out.events_step == 1 &&
+                            e.mode == filter::Mode::slide);
   }
   EXPECT_TRUE(selected);  // the slide step selected slide mode at its start
   // Completion order: 0, 1, 2 once each.
@@ -240,7 +241,9 @@ TEST(ScriptedOperator, ASlideFrozenByARenewedContactSelectsSlideAgain) {
   ASSERT_TRUE(rig.op.done()) << rig.op.failure();
   int selections = 0;
   for (const auto& s : rig.log) {
-    for (const auto& e : s.out.events) selections += e.kind == EventKind::select_mode && e.step == 1;
+    for (const auto& e : s.out.input.events) {
+      selections += e.kind == master::OperatorEventKind::select_mode && s.out.events_step == 1;
+    }
   }
   EXPECT_GE(selections, 2);
   EXPECT_NEAR(rig.world->body_pose(rig.world->find_body("mo")).translation().x(), 0.30 - 0.05 - kEps, 1e-6);
@@ -250,14 +253,14 @@ TEST(ScriptedOperator, ReleaseAndGraspEmitTheirEventsAndCompleteWhenObserved) {
   Rig rig(test::make_world({}), test::plan_from(with_operator("tremor_amplitude_m: 0",
                                                               "    - release\n    - grasp: mo\n")));
   rig.cycle();
-  ASSERT_EQ(rig.log.back().out.events.size(), 1u);
-  EXPECT_EQ(rig.log.back().out.events[0].kind, EventKind::release);
+  ASSERT_EQ(rig.log.back().out.input.events.size(), 1u);
+  EXPECT_EQ(rig.log.back().out.input.events[0].kind, master::OperatorEventKind::release);
   EXPECT_TRUE(rig.world->held().empty());
   rig.cycle();  // release observed: complete, grasp starts
   EXPECT_EQ(rig.log.back().out.completed_step, 0);
-  ASSERT_EQ(rig.log.back().out.events.size(), 1u);
-  EXPECT_EQ(rig.log.back().out.events[0].kind, EventKind::grasp);
-  EXPECT_EQ(rig.log.back().out.events[0].object, "mo");
+  ASSERT_EQ(rig.log.back().out.input.events.size(), 1u);
+  EXPECT_EQ(rig.log.back().out.input.events[0].kind, master::OperatorEventKind::grasp);
+  EXPECT_EQ(rig.log.back().out.input.events[0].object, "mo");
   EXPECT_EQ(rig.world->held(), "mo");
   rig.cycle();
   EXPECT_TRUE(rig.op.done());
@@ -281,12 +284,12 @@ TEST(ScriptedOperator, MovesTheHeldObjectToAPoseRelativeToANamedObject) {
   // The insert step hands its request to the caller and completes at the next reading.
   bool insert = false;
   for (const auto& s : rig.log) {
-    for (const auto& e : s.out.events) {
-      if (e.kind == EventKind::insert) {
+    for (const auto& e : s.out.input.events) {
+      if (e.kind == master::OperatorEventKind::insert) {
         insert = true;
         EXPECT_EQ(e.insert.hole, "h1");
         EXPECT_DOUBLE_EQ(e.insert.depth_m, 0.02);
-        EXPECT_EQ(e.step, 1);
+        EXPECT_EQ(s.out.events_step, 1);
       }
     }
   }
@@ -328,7 +331,7 @@ TEST(ScriptedOperator, AModeThatCannotBeEnteredFailsTheStepOnTimeoutWithItsLocat
   EXPECT_NEAR(rig.op.time_s(), 0.5, 2.0 / 30);
   // Once failed the hand is off the handle.
   rig.cycle();
-  EXPECT_EQ(rig.log.back().out.sample.wrench_H.f, Vector3::Zero());
+  EXPECT_EQ(rig.log.back().out.input.handle.wrench_H.f, Vector3::Zero());
 }
 
 TEST(ScriptedOperator, RestartStepReRunsAFailedApproachAgainstTheUpdatedModel) {
@@ -390,7 +393,7 @@ TEST(ScriptedOperator, HoldStopsTheHandUntilRestart) {
   const Vector3 p = rig.world->X_WE().translation();
   for (int k = 0; k < 30; ++k) {
     rig.cycle();
-    EXPECT_EQ(rig.log.back().out.sample.wrench_H.f, Vector3::Zero());
+    EXPECT_EQ(rig.log.back().out.input.handle.wrench_H.f, Vector3::Zero());
   }
   // 50 ms smoother, 2 s after letting go: residual motion below a micrometre.
   EXPECT_LT((rig.world->X_WE().translation() - p).norm(), 1e-6);

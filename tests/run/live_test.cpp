@@ -4,12 +4,13 @@
 // misses a table lower than its maximum overtravel) is recovered by rollback, model update and a
 // re-run of the failed plan step.
 #include "common/config/config.h"
-#include "common/scenario/scenario.h"
-#include "operator_station/app/live_session.h"
-#include "common/time/clock.h"
-#include "link_emulator/link/in_memory_link.h"
 #include "common/link_profile/link_profile.h"
+#include "common/scenario/scenario.h"
+#include "idl/dds/dds_endpoint.h"
+#include "operator_station/app/station_driver.h"
+#include "operator_station/session/station_session.h"
 #include "remote_workcell/app/workcell_runner.h"
+#include "tools/run/rig.h"
 #include "tools/run/run.h"
 
 #include <Eigen/Geometry>
@@ -50,7 +51,7 @@ std::string with_table_offset(double dz_m, const std::string& tag) {
 
 TEST(LiveSession, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
   const auto s = scenario::load_scenario(kScenario);
-  const geometry::Pose X_WE = station::LiveSession::initial_X_WE(s);
+  const geometry::Pose X_WE = session::model_of(s).X_WE0;
   // The workcell's own start (its simulated flange before any step, FK of its q0): the same
   // pose to the IK's round-off.
   const workcell::WorkcellRunner wc(s, s.robot.model);
@@ -59,7 +60,7 @@ TEST(LiveSession, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
   EXPECT_NEAR(Eigen::AngleAxisd(X_WE.linear().transpose() * X_WE_remote.linear()).angle(), 0, 1e-9);
   EXPECT_NEAR(X_WE.linear().col(2).dot(-geometry::Vector3::UnitZ()), 1.0, 1e-12);  // flange down
   // The tool box's bottom face is at the finger tips: 0.05625 + 0.025 + 0.07 m along z6.
-  const auto tool = station::LiveSession::tool_object(0.06, X_WE);
+  const auto tool = session::tool_object(0.06, X_WE);
   const auto X_ET = X_WE.inverse() * tool.X_WO;
   double z_max = -1;
   for (const auto& v : tool.shape.vertices()) z_max = std::max(z_max, (X_ET * v).z());
@@ -79,7 +80,7 @@ TEST(LiveSession, TheLivePlanSucceedsOverLanAndEarthMoonWithEveryGeneratedStream
     EXPECT_GT(r.summary.stats.commands_sent, 5u) << link;
     EXPECT_EQ(r.summary.stats.commands_executed, r.summary.stats.commands_sent) << link;
     EXPECT_GT(r.summary.operator_time_s, 2.0) << link;  // ~0.06 + 0.02 + 0.05 + 0.06 m at 0.05 m/s
-    EXPECT_GT(r.summary.task_time_s, r.summary.operator_time_s) << link;
+    EXPECT_GT(r.summary.task_time_s.value_or(-1), r.summary.operator_time_s) << link;
     // The generated program contains the guarded approach and the slide.
     std::ifstream in(out);
     std::stringstream text;
@@ -144,54 +145,36 @@ TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
   EXPECT_EQ(station::to_json(a), station::to_json(b));
 }
 
-/// The in-process composition of tools/run/run.cpp, driven here so the session can be inspected.
+/// The in-process rig of teleprog run with the station kept, so that its session can be inspected.
 struct Driven {
+  std::unique_ptr<station::Station> station;
   std::vector<supervisor::RemoteError> errors;
   bool finished = false;
+  const session::StationSession& session() const { return *station->live(); }
 };
 
-Driven drive(station::LiveSession& session, const scenario::Scenario& s, const std::string& link) {
-  time::SimulatedClock clock(0.0);
+Driven drive(const scenario::Scenario& s, const std::string& link) {
   const auto profile = link::load_profile(std::string(TELEPROG_SOURCE_DIR "/configs/links/") + link + ".yaml");
-  link::InMemoryLink channel(profile, 1, clock);
-  workcell::WorkcellRunner wc(s, s.robot.model);
   Driven d;
-  bool up = false;
-  while (clock.now_s() < 300) {
-    const double now = clock.now_s();
-    for (const auto& m : channel.station().take()) {
-      up = up || std::holds_alternative<transport::WorkcellState>(m);
-      session.on_message(m, now);
-    }
-    if (up) {
-      if (session.done()) {
-        d.finished = true;
-        break;
-      }
-      for (const auto& m : session.step(now)) channel.station().publish(m);
-      if (auto e = session.take_error()) d.errors.push_back(*e);
-    }
-    for (const auto& m : channel.workcell().take()) {
-      for (const auto& r : wc.on_message(m)) channel.workcell().publish(r);
-    }
-    for (const auto& m : wc.step(wc.physics_dt_s())) channel.workcell().publish(m);
-    clock.advance_to(wc.time_s());
-  }
+  d.station = station::make_station(s, std::nullopt, station::options_for("teleprogramming", profile, &dds::serialized_size));
+  InProcessRig rig(s, profile, *d.station);
+  d.finished = rig.run(300);
+  d.errors = rig.errors();
   return d;
 }
 
-double table_top_z(const station::LiveSession& session) {
-  const auto* table = session.world().scene().find("table");
+double table_top_z(const session::StationSession& session) {
+  const auto* table = session.model().find("table");
   EXPECT_NE(table, nullptr);
   return table ? table->X_WO.translation().z() + 0.025 : 0.0;  // box 0.05 m high
 }
 
 TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
   const auto s = scenario::load_scenario(kScenario);
-  station::LiveSession session(s, station::LiveSessionConfig{});
-  EXPECT_NEAR(table_top_z(session), 0.07, 1e-12);
-  const Driven d = drive(session, s, "lan");
+  EXPECT_NEAR(session::model_of(s).scene.find("table")->X_WO.translation().z() + 0.025, 0.07, 1e-12);
+  const Driven d = drive(s, "lan");
   ASSERT_TRUE(d.finished);
+  const session::StationSession& session = d.session();
   EXPECT_TRUE(session.summary().success) << session.summary().failure_reason;
   EXPECT_TRUE(d.errors.empty());
   // The guarded approach's EnvironmentUpdate carries the true table (2 mm lower); the session
@@ -203,13 +186,13 @@ TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
 TEST(LiveSession, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableWhereItWasSensed) {
   const std::string path = with_table_offset(-0.010, "model");
   const auto s = scenario::load_scenario(path);
-  station::LiveSession session(s, station::LiveSessionConfig{});
-  const Driven d = drive(session, s, "earth_moon");
+  const Driven d = drive(s, "earth_moon");
   std::remove(path.c_str());
   ASSERT_TRUE(d.finished);
+  const session::StationSession& session = d.session();
   const auto summary = session.summary();
   EXPECT_TRUE(summary.success) << summary.failure_reason;
-  EXPECT_EQ(session.recoveries(), 1);
+  EXPECT_EQ(session.figures().recoveries, 1);
   ASSERT_EQ(d.errors.size(), 1u);
   const auto& e = d.errors.front();
   EXPECT_EQ(e.op, "Move");
@@ -221,7 +204,7 @@ TEST(LiveSession, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableW
   // Commands sent after the failed one were dropped (the operator was ahead by a round trip);
   // every other command, including all generated after the resume, was done.
   std::uint64_t dropped = 0;
-  for (const auto& c : session.supervisor().commands()) {
+  for (const auto& c : session.commands()) {
     dropped += c.state == supervisor::CommandState::kDropped || c.state == supervisor::CommandState::kDiscarded;
   }
   EXPECT_EQ(dropped, e.dropped.size());

@@ -33,7 +33,7 @@ TEST(RunInProcess, TheDelayAddsAboutOneRoundTripToTheTeleprogrammedTask) {
   const auto moon = run_scenario(options("earth_moon"));
   // Commands stream without waiting: the delay costs one round trip (2 x 1.28 s), not one per
   // command. 0.3 s covers the link's serialisation and the start handshake's rounding to 1 ms.
-  EXPECT_NEAR(moon.summary.task_time_s - lan.summary.task_time_s, 2.56, 0.3);
+  EXPECT_NEAR(moon.summary.task_time_s.value() - lan.summary.task_time_s.value(), 2.56, 0.3);
 }
 
 TEST(RunInProcess, SameSeedGivesTheSameReportWallTimeAside) {
@@ -56,14 +56,14 @@ TEST(RunInProcess, MoveAndWaitIsSlowerByTheFactorEquations1And3Predict) {
   // the virtual world being T_task.
   const double T_task = tp.summary.operator_time_s;
   const double predicted_tp = (1 + 2 * tau / (N * T_task / N)) * T_task;
-  const double measured_ratio = mw.summary.task_time_s / tp.summary.task_time_s;
+  const double measured_ratio = mw.summary.task_time_s.value() / tp.summary.task_time_s.value();
   const double predicted_ratio = predicted_mw / predicted_tp;
   EXPECT_GT(measured_ratio, 1.3);
   // Within 20 %: the equations leave out the last command's execution after its arrival and
   // the non-motion commands' turn-arounds.
   EXPECT_NEAR(measured_ratio, predicted_ratio, 0.2 * predicted_ratio)
       << "measured " << measured_ratio << " predicted " << predicted_ratio;
-  EXPECT_NEAR(mw.summary.task_time_s, predicted_mw, 0.15 * predicted_mw);
+  EXPECT_NEAR(mw.summary.task_time_s.value(), predicted_mw, 0.15 * predicted_mw);
 }
 
 TEST(RunInProcess, ARemoteGuardFailureIsDetectedAndReported) {

@@ -12,8 +12,3 @@ if(TARGET tp_master)
     LABELS unit)
   tp_benchmark(tp_station_bench SOURCES station_bench.cpp DEPS tp_master tp_filter tp_world tp_geometry)
 endif()
-if(TARGET tp_station_app)
-  tp_gtest(tp_arm_guard_tests SOURCES arm_guard_test.cpp
-    DEPS tp_station_app tp_slave tp_master tp_robot tp_world tp_geometry tp_config
-    LABELS unit)
-endif()

@@ -1,13 +1,13 @@
 // The arm behind the live session's tool: it follows every motion the session's World achieved,
 // and refuses (naming the joint, the limit or both bodies) what the PUMA 560 cannot do.
-#include "operator_station/app/arm_guard.h"
+#include "operator_station/session/arm_guard.h"
 #include "common/robot/kinematics.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-namespace teleprog::station {
+namespace teleprog::session {
 namespace {
 
 using geometry::Pose;
@@ -227,4 +227,4 @@ TEST(ArmGuard, TheConfigurationWithinLimitsKeepsTheBranchOfTheNearConfiguration)
 }
 
 }  // namespace
-}  // namespace teleprog::station
+}  // namespace teleprog::session
