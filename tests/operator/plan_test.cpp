@@ -211,3 +211,44 @@ TEST(PlanSchemaDoc, TheFullExampleLoadsAndChecks) {
 
 }  // namespace
 }  // namespace teleprog::scripted
+
+namespace teleprog::scripted {
+namespace {
+
+TEST(PlanSemantics, SlidesPivotsAndPushesNeedAContactAndRestartFromTheLastApproach) {
+  const Plan p = test::plan_from(
+      "plan:\n  steps:\n"
+      "    - move_to: {pose: {xyz_m: [0, 0, 0.3]}}\n"
+      "    - approach: {direction: [0, 0, -1], max_distance_m: 0.1}\n      until: {contact_with: table}\n"
+      "    - slide: {direction: [1, 0, 0], distance_m: 0.05}\n"
+      "    - pivot: {axis: [0, 1, 0], angle_rad: 0.1}\n"
+      "    - move_to: {pose: {xyz_m: [0, 0, 0.3]}}\n");
+  EXPECT_FALSE(needs_contact(Action::move_to));
+  EXPECT_FALSE(needs_contact(Action::approach));
+  EXPECT_TRUE(needs_contact(Action::slide));
+  EXPECT_TRUE(needs_contact(Action::pivot));
+  EXPECT_TRUE(needs_contact(Action::push));
+  EXPECT_EQ(restart_fallback(p, 0), -1);  // nothing before it
+  EXPECT_EQ(restart_fallback(p, 1), -1);  // an approach restarts itself
+  EXPECT_EQ(restart_fallback(p, 2), 1);
+  EXPECT_EQ(restart_fallback(p, 3), 1);   // across the slide, back to the approach
+  EXPECT_EQ(restart_fallback(p, 4), 1);
+  EXPECT_THROW(restart_fallback(p, 5), std::out_of_range);
+  EXPECT_THROW(restart_fallback(p, -1), std::out_of_range);
+}
+
+TEST(PlanSemantics, AnInsertStepMayNameItsAxisAndAZeroAxisIsRejectedAtItsField) {
+  const Plan p = test::plan_from("plan:\n  steps:\n    - insert: {hole: h, depth_m: 0.01, axis: [0, 0, -2]}\n");
+  ASSERT_TRUE(p.steps[0].insert.axis_W.has_value());
+  EXPECT_EQ(*p.steps[0].insert.axis_W, Vector3(0, 0, -1));
+  EXPECT_FALSE(test::plan_from("plan:\n  steps:\n    - insert: {hole: h, depth_m: 0.01}\n").steps[0].insert.axis_W);
+  try {
+    test::plan_from("plan:\n  steps:\n    - insert: {hole: h, depth_m: 0.01, axis: [0, 0, 0]}\n");
+    FAIL() << "no error";
+  } catch (const config::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("plan.steps[0].insert.axis: must not be zero"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace teleprog::scripted

@@ -243,3 +243,24 @@ TEST(Scenario, ObjMeshFilesAreReadByTheSameReaderAsTheStationsWithTheSameMessage
 
 }  // namespace
 }  // namespace teleprog::scenario
+
+namespace teleprog::scenario {
+namespace {
+
+TEST(ScenarioProgram, AProgramIsResolvedAgainstTheScenariosFolderAndExcludesAPlan) {
+  std::string without_plan = kGood;
+  const auto at = without_plan.find("plan: [a, b]\n");
+  ASSERT_NE(at, std::string::npos);
+  without_plan.erase(at, std::string("plan: [a, b]\n").size());
+  const Scenario s = parse(without_plan + "program: touch.tp\n");
+  ASSERT_TRUE(s.program.has_value());
+  EXPECT_EQ(*s.program, kRobotDir + "/touch.tp");
+  EXPECT_FALSE(parse(without_plan).program.has_value());
+  const std::string both = error_of(std::string(kGood) + "program: touch.tp\n");
+  EXPECT_NE(both.find("program: a scenario has a plan: (a live operator) or names a program:, not both"),
+            std::string::npos)
+      << both;
+}
+
+}  // namespace
+}  // namespace teleprog::scenario
