@@ -257,84 +257,19 @@ void Validator::consume_guards(const Command& motion, std::vector<Diagnostic>& o
   state_.guards.clear();
   state_.time_pending = false;
   if (motion.op == Op::kMove) {
-    state_.contact = force_guard ? ContactState::kEstablished : ContactState::kNone;
-    state_.contact_type.clear();
-    state_.contact_pos = motion.pos;
+    set_contact(force_guard ? ContactState::kEstablished : ContactState::kNone, "", motion.pos);
   }
 }
 
 void Validator::check(const Command& c, std::vector<Diagnostic>& out) {
-  // Vector labels used as arguments must be defined.
-  {
-    std::size_t i = 0;
-    for (const auto& group : signature(c.op).groups) {
-      for (const auto& spec : group) {
-        if (i < c.args.size() && spec.slot == Slot::kVector &&
-            c.args[i].form == Arg::Form::kLabel) {
-          require_vector_label(c, c.args[i], spec.name, out);
-        }
-        ++i;
-      }
-    }
-  }
-  const std::string op = op_s(c);
+  check_vector_label_args(c, out);
   switch (c.op) {
-    case Op::kLabelVector:
-      define_label(c, c.args[0], LabelKind::kVector, out);
-      break;
+    case Op::kLabelVector: define_label(c, c.args[0], LabelKind::kVector, out); break;
     case Op::kLabelNormal:
     case Op::kLabelContactPt:
-    case Op::kTrackContactPt:
-      if (state_.contact == ContactState::kNone) {
-        error(c.pos, op + ": there is no contact " +
-                         (c.op == Op::kLabelNormal ? "normal" : "point") + " to label: no " +
-                         "contact is established or declared (" + contact_how() + ")", out);
-      }
-      define_label(c, c.args[0],
-                   c.op == Op::kTrackContactPt ? LabelKind::kTrackedPoint : LabelKind::kVector,
-                   out);
-      break;
-    case Op::kCreateFrame: {
-      const auto& sig = signature(c.op);
-      // "<origin>" of "<origin>:<ref-fm>"
-      const auto strip = [](const char* n) {
-        const std::string s(n);
-        return s.substr(0, s.find(':'));
-      };
-      const std::string names[5] = {strip(sig.groups[0][0].name), strip(sig.groups[1][0].name),
-                                    strip(sig.groups[2][0].name), strip(sig.groups[3][0].name),
-                                    strip(sig.groups[3][1].name)};
-      for (std::size_t i = 0; i < 5; ++i) {
-        const Arg& a = c.args[i];
-        const auto f = state_.labels.find(a.frame);
-        if (f == state_.labels.end() || f->second != LabelKind::kFrame) {
-          error(a.pos, op + ": reference frame '" + a.frame + "' of " + names[i] + " is not a " +
-                           "defined frame (KB, WST or one made by CreateFrame)", out);
-        }
-        if (i > 0) require_vector_label(c, a, names[i].c_str(), out);
-      }
-      for (std::size_t i = 2; i < 5; ++i) {
-        for (std::size_t j = i + 1; j < 5; ++j) {
-          if (c.args[i].text == c.args[j].text && c.args[i].frame == c.args[j].frame) {
-            error(c.args[j].pos, op + ": " + names[i] + " and " + names[j] + " are the same " +
-                                     "vector '" + format_arg(c.args[j]) +
-                                     "'; the frame would be degenerate", out);
-          }
-        }
-      }
-      define_label(c, c.args[0], LabelKind::kFrame, out);
-      break;
-    }
-    case Op::kAssignFrame: {
-      const auto it = state_.labels.find(c.args[0].text);
-      if (it == state_.labels.end() || it->second != LabelKind::kFrame) {
-        error(c.args[0].pos, op + ": '" + c.args[0].text + "' is not a defined frame (KB, WST " +
-                                 "or one made by CreateFrame)", out);
-      } else {
-        state_.task_frame = c.args[0].text;
-      }
-      break;
-    }
+    case Op::kTrackContactPt: check_contact_label(c, out); break;
+    case Op::kCreateFrame: check_create_frame(c, out); break;
+    case Op::kAssignFrame: check_assign_frame(c, out); break;
     case Op::kAssignMode:
       state_.selection = selection_of(c);
       state_.mode_assigned = true;
@@ -347,45 +282,11 @@ void Validator::check(const Command& c, std::vector<Diagnostic>& out) {
       state_.force_given = true;
       state_.force_pos = c.pos;
       break;
-    case Op::kVelocity:
-      state_.velocity = six_of(c);
-      break;
-    case Op::kTime: {
-      const double t = number_arg(c, 0);
-      if (t < 0.0) {
-        error(c.args[0].pos, op + ": t must be >= 0 s (0 lets the workcell choose the timing), " +
-                                 "got " + format_number(t), out);
-      }
-      state_.time_pending = true;
-      state_.time_pos = c.pos;
-      break;
-    }
+    case Op::kVelocity: state_.velocity = six_of(c); break;
+    case Op::kTime: check_time(c, out); break;
     case Op::kGuardPosition:
     case Op::kGuardForce:
-    case Op::kGuardAcceleration: {
-      PendingGuard g{c.op, c.pos, six_of(c)};
-      if (all_known_zero(g.six)) {
-        error(c.pos, op + ": every component is 0, so it guards nothing (a 0 component means "
-                          "'no guard on this axis')", out);
-      }
-      if (c.op == Op::kGuardPosition && state_.has_tolerances) {
-        for (std::size_t i = 0; i < 6; ++i) {
-          if (!g.six.known[i]) continue;
-          const double limit =
-              i < 3 ? state_.tolerances.max_guard_p_m : state_.tolerances.max_guard_o_rad;
-          if (std::fabs(g.six.value[i].coef) > limit) {
-            error(c.args[i / 3].pos,
-                  op + ": |" + component(c.op, i) + "| = " +
-                      format_number(std::fabs(g.six.value[i].coef)) +
-                      (i < 3 ? " m" : " rad") + " exceeds the maximum guarded displacement " +
-                      format_number(limit) + (i < 3 ? " m" : " rad") + " stated by Tolerance at " +
-                      where(state_.tolerance_pos), out);
-          }
-        }
-      }
-      state_.guards.push_back(std::move(g));
-      break;
-    }
+    case Op::kGuardAcceleration: check_guard(c, out); break;
     case Op::kMove:
       check_free_axes(c, c.args[0], 0, "p", out);
       check_free_axes(c, c.args[1], 3, "o", out);
@@ -397,122 +298,223 @@ void Validator::check(const Command& c, std::vector<Diagnostic>& out) {
       check_free_axes(c, c.args[0], 0, "p", out);
       consume_guards(c, out);
       break;
-    case Op::kPivot: {
-      require_contact(c, out);
-      require_compliance(c, out);
-      const double dim = number_arg(c, 2);
-      if (!(dim > 0.0)) {
-        error(c.args[2].pos, op + ": <dim> must be > 0 m (the size of the critical target " +
-                                 "contact feature, normally an edge length), got " +
-                                 format_number(dim), out);
-      }
-      const Arg& o = c.args[3];
-      if (o.form != Arg::Form::kLabel) {
-        bool any = false;
-        for (const auto& s : o.scalars) any = any || nonzero(s);
-        if (!any) error(o.pos, op + ": o is zero; a pivot must rotate about the contact point", out);
-      }
-      check_free_axes(c, o, 3, "o", out);
-      consume_guards(c, out);
-      state_.contact = ContactState::kDeclared;
-      state_.contact_type = c.args[0].text + "/" + c.args[1].text;
-      state_.contact_pos = c.pos;
-      break;
-    }
-    case Op::kGrasp:
-      if (state_.grasping) {
-        error(c.pos, op + ": the gripper already holds a grasp (Grasp at " +
-                         where(state_.grasp_pos) + "); Release first", out);
-      }
-      if (c.args[0].text == c.args[1].text) {
-        error(c.args[1].pos, op + ": <feature1> and <feature2> are the same feature '" +
-                                 c.args[1].text + "'; each finger needs its own", out);
-      }
-      state_.grasping = true;
-      state_.grasp_pos = c.pos;
-      break;
-    case Op::kRelease:
-      state_.grasping = false;
-      break;
+    case Op::kPivot: check_pivot(c, out); break;
+    case Op::kGrasp: check_grasp(c, out); break;
+    case Op::kRelease: state_.grasping = false; break;
     case Op::kContact:
-      state_.contact = ContactState::kDeclared;
-      state_.contact_type = c.args[0].text + "/" + c.args[1].text;
-      state_.contact_pos = c.pos;
+      set_contact(ContactState::kDeclared, c.args[0].text + "/" + c.args[1].text, c.pos);
       break;
-    case Op::kFreeSpace:
-      state_.contact = ContactState::kNone;
-      state_.contact_type.clear();
-      state_.contact_pos = c.pos;
-      break;
-    case Op::kTolerance: {
-      const double ep = number_arg(c, 0), eo = number_arg(c, 1);
-      const double mp = number_arg(c, 2), mo = number_arg(c, 3);
-      bool ok = true;
-      if (!(ep > 0.0)) {
-        error(c.args[0].pos, op + ": eps_p must be > 0 m, got " + format_number(ep), out);
-        ok = false;
+    case Op::kFreeSpace: set_contact(ContactState::kNone, "", c.pos); break;
+    case Op::kTolerance: check_tolerance(c, out); break;
+    case Op::kInsert: check_insert(c, out); break;
+  }
+}
+
+void Validator::set_contact(ContactState contact, std::string type, SourcePos pos) {
+  state_.contact = contact;
+  state_.contact_type = std::move(type);
+  state_.contact_pos = pos;
+}
+
+void Validator::check_vector_label_args(const Command& c, std::vector<Diagnostic>& out) const {
+  // Vector labels used as arguments must be defined.
+  std::size_t i = 0;
+  for (const auto& group : signature(c.op).groups) {
+    for (const auto& spec : group) {
+      if (i < c.args.size() && spec.slot == Slot::kVector && c.args[i].form == Arg::Form::kLabel) {
+        require_vector_label(c, c.args[i], spec.name, out);
       }
-      if (!(eo > 0.0)) {
-        error(c.args[1].pos, op + ": eps_o must be > 0 rad, got " + format_number(eo), out);
-        ok = false;
-      }
-      if (!(mp >= ep)) {
-        error(c.args[2].pos, op + ": max_guard_p = " + format_number(mp) + " m must be at " +
-                                 "least eps_p = " + format_number(ep) + " m (a guarded motion " +
-                                 "must be allowed to cover the model uncertainty)", out);
-        ok = false;
-      }
-      if (!(mo >= eo)) {
-        error(c.args[3].pos, op + ": max_guard_o = " + format_number(mo) + " rad must be at " +
-                                 "least eps_o = " + format_number(eo) + " rad", out);
-        ok = false;
-      }
-      if (ok) {
-        state_.has_tolerances = true;
-        state_.tolerances = {ep, eo, mp, mo};
-        state_.tolerance_pos = c.pos;
-      }
-      break;
-    }
-    case Op::kInsert: {
-      if (!state_.grasping) {
-        error(c.pos, op + ": nothing is grasped; Grasp the peg before Insert", out);
-      }
-      if (c.args[0].text == c.args[1].text) {
-        error(c.args[1].pos, op + ": <peg> and <hole> are the same feature '" + c.args[1].text +
-                                 "'", out);
-      }
-      const Arg& axis = c.args[2];
-      if (axis.form != Arg::Form::kLabel) {
-        bool any = false;
-        for (const auto& s : axis.scalars) any = any || nonzero(s);
-        if (!any) error(axis.pos, op + ": axis must be a non-zero direction", out);
-      }
-      const double depth = number_arg(c, 3), clearance = number_arg(c, 4);
-      if (!(depth > 0.0)) {
-        error(c.args[3].pos, op + ": depth must be > 0 m, got " + format_number(depth), out);
-      }
-      if (!(clearance > 0.0)) {
-        error(c.args[4].pos, op + ": clearance must be > 0 m, got " + format_number(clearance),
-              out);
-      }
-      if (!(c.args[5].scalars[0].coef > 0.0)) {
-        error(c.args[5].pos, op + ": force must be a positive insertion force, got " +
-                                 format_scalar(c.args[5].scalars[0]), out);
-      }
-      for (const auto& g : state_.guards) {
-        error(g.pos, std::string(op_name(g.op)) + " is followed by Insert at " + where(c.pos) +
-                         ", which monitors its own termination; guards apply to Move, Slide " +
-                         "and Pivot only", out);
-      }
-      state_.guards.clear();
-      state_.time_pending = false;
-      state_.contact = ContactState::kEstablished;
-      state_.contact_type.clear();
-      state_.contact_pos = c.pos;
-      break;
+      ++i;
     }
   }
+}
+
+void Validator::check_contact_label(const Command& c, std::vector<Diagnostic>& out) {
+  if (state_.contact == ContactState::kNone) {
+    error(c.pos, op_s(c) + ": there is no contact " +
+                     (c.op == Op::kLabelNormal ? "normal" : "point") + " to label: no " +
+                     "contact is established or declared (" + contact_how() + ")", out);
+  }
+  define_label(c, c.args[0],
+               c.op == Op::kTrackContactPt ? LabelKind::kTrackedPoint : LabelKind::kVector, out);
+}
+
+void Validator::check_create_frame(const Command& c, std::vector<Diagnostic>& out) {
+  const std::string op = op_s(c);
+  const auto& sig = signature(c.op);
+  // "<origin>" of "<origin>:<ref-fm>"
+  const auto strip = [](const char* n) {
+    const std::string s(n);
+    return s.substr(0, s.find(':'));
+  };
+  const std::string names[5] = {strip(sig.groups[0][0].name), strip(sig.groups[1][0].name),
+                                strip(sig.groups[2][0].name), strip(sig.groups[3][0].name),
+                                strip(sig.groups[3][1].name)};
+  for (std::size_t i = 0; i < 5; ++i) {
+    const Arg& a = c.args[i];
+    const auto f = state_.labels.find(a.frame);
+    if (f == state_.labels.end() || f->second != LabelKind::kFrame) {
+      error(a.pos, op + ": reference frame '" + a.frame + "' of " + names[i] + " is not a " +
+                       "defined frame (KB, WST or one made by CreateFrame)", out);
+    }
+    if (i > 0) require_vector_label(c, a, names[i].c_str(), out);
+  }
+  for (std::size_t i = 2; i < 5; ++i) {
+    for (std::size_t j = i + 1; j < 5; ++j) {
+      if (c.args[i].text == c.args[j].text && c.args[i].frame == c.args[j].frame) {
+        error(c.args[j].pos, op + ": " + names[i] + " and " + names[j] + " are the same " +
+                                 "vector '" + format_arg(c.args[j]) +
+                                 "'; the frame would be degenerate", out);
+      }
+    }
+  }
+  define_label(c, c.args[0], LabelKind::kFrame, out);
+}
+
+void Validator::check_assign_frame(const Command& c, std::vector<Diagnostic>& out) {
+  const auto it = state_.labels.find(c.args[0].text);
+  if (it == state_.labels.end() || it->second != LabelKind::kFrame) {
+    error(c.args[0].pos, op_s(c) + ": '" + c.args[0].text + "' is not a defined frame (KB, WST " +
+                             "or one made by CreateFrame)", out);
+  } else {
+    state_.task_frame = c.args[0].text;
+  }
+}
+
+void Validator::check_time(const Command& c, std::vector<Diagnostic>& out) {
+  const double t = number_arg(c, 0);
+  if (t < 0.0) {
+    error(c.args[0].pos, op_s(c) + ": t must be >= 0 s (0 lets the workcell choose the timing), " +
+                             "got " + format_number(t), out);
+  }
+  state_.time_pending = true;
+  state_.time_pos = c.pos;
+}
+
+void Validator::check_guard(const Command& c, std::vector<Diagnostic>& out) {
+  const std::string op = op_s(c);
+  PendingGuard g{c.op, c.pos, six_of(c)};
+  if (all_known_zero(g.six)) {
+    error(c.pos, op + ": every component is 0, so it guards nothing (a 0 component means "
+                      "'no guard on this axis')", out);
+  }
+  if (c.op == Op::kGuardPosition && state_.has_tolerances) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      if (!g.six.known[i]) continue;
+      const double limit =
+          i < 3 ? state_.tolerances.max_guard_p_m : state_.tolerances.max_guard_o_rad;
+      if (std::fabs(g.six.value[i].coef) > limit) {
+        error(c.args[i / 3].pos,
+              op + ": |" + component(c.op, i) + "| = " +
+                  format_number(std::fabs(g.six.value[i].coef)) + (i < 3 ? " m" : " rad") +
+                  " exceeds the maximum guarded displacement " + format_number(limit) +
+                  (i < 3 ? " m" : " rad") + " stated by Tolerance at " +
+                  where(state_.tolerance_pos), out);
+      }
+    }
+  }
+  state_.guards.push_back(std::move(g));
+}
+
+void Validator::check_pivot(const Command& c, std::vector<Diagnostic>& out) {
+  const std::string op = op_s(c);
+  require_contact(c, out);
+  require_compliance(c, out);
+  const double dim = number_arg(c, 2);
+  if (!(dim > 0.0)) {
+    error(c.args[2].pos, op + ": <dim> must be > 0 m (the size of the critical target " +
+                             "contact feature, normally an edge length), got " +
+                             format_number(dim), out);
+  }
+  const Arg& o = c.args[3];
+  if (o.form != Arg::Form::kLabel) {
+    bool any = false;
+    for (const auto& s : o.scalars) any = any || nonzero(s);
+    if (!any) error(o.pos, op + ": o is zero; a pivot must rotate about the contact point", out);
+  }
+  check_free_axes(c, o, 3, "o", out);
+  consume_guards(c, out);
+  set_contact(ContactState::kDeclared, c.args[0].text + "/" + c.args[1].text, c.pos);
+}
+
+void Validator::check_grasp(const Command& c, std::vector<Diagnostic>& out) {
+  if (state_.grasping) {
+    error(c.pos, op_s(c) + ": the gripper already holds a grasp (Grasp at " +
+                     where(state_.grasp_pos) + "); Release first", out);
+  }
+  if (c.args[0].text == c.args[1].text) {
+    error(c.args[1].pos, op_s(c) + ": <feature1> and <feature2> are the same feature '" +
+                             c.args[1].text + "'; each finger needs its own", out);
+  }
+  state_.grasping = true;
+  state_.grasp_pos = c.pos;
+}
+
+void Validator::check_tolerance(const Command& c, std::vector<Diagnostic>& out) {
+  const std::string op = op_s(c);
+  const double ep = number_arg(c, 0), eo = number_arg(c, 1);
+  const double mp = number_arg(c, 2), mo = number_arg(c, 3);
+  bool ok = true;
+  if (!(ep > 0.0)) {
+    error(c.args[0].pos, op + ": eps_p must be > 0 m, got " + format_number(ep), out);
+    ok = false;
+  }
+  if (!(eo > 0.0)) {
+    error(c.args[1].pos, op + ": eps_o must be > 0 rad, got " + format_number(eo), out);
+    ok = false;
+  }
+  if (!(mp >= ep)) {
+    error(c.args[2].pos, op + ": max_guard_p = " + format_number(mp) + " m must be at " +
+                             "least eps_p = " + format_number(ep) + " m (a guarded motion " +
+                             "must be allowed to cover the model uncertainty)", out);
+    ok = false;
+  }
+  if (!(mo >= eo)) {
+    error(c.args[3].pos, op + ": max_guard_o = " + format_number(mo) + " rad must be at " +
+                             "least eps_o = " + format_number(eo) + " rad", out);
+    ok = false;
+  }
+  if (ok) {
+    state_.has_tolerances = true;
+    state_.tolerances = {ep, eo, mp, mo};
+    state_.tolerance_pos = c.pos;
+  }
+}
+
+void Validator::check_insert(const Command& c, std::vector<Diagnostic>& out) {
+  const std::string op = op_s(c);
+  if (!state_.grasping) {
+    error(c.pos, op + ": nothing is grasped; Grasp the peg before Insert", out);
+  }
+  if (c.args[0].text == c.args[1].text) {
+    error(c.args[1].pos, op + ": <peg> and <hole> are the same feature '" + c.args[1].text + "'",
+          out);
+  }
+  const Arg& axis = c.args[2];
+  if (axis.form != Arg::Form::kLabel) {
+    bool any = false;
+    for (const auto& s : axis.scalars) any = any || nonzero(s);
+    if (!any) error(axis.pos, op + ": axis must be a non-zero direction", out);
+  }
+  const double depth = number_arg(c, 3), clearance = number_arg(c, 4);
+  if (!(depth > 0.0)) {
+    error(c.args[3].pos, op + ": depth must be > 0 m, got " + format_number(depth), out);
+  }
+  if (!(clearance > 0.0)) {
+    error(c.args[4].pos, op + ": clearance must be > 0 m, got " + format_number(clearance), out);
+  }
+  if (!(c.args[5].scalars[0].coef > 0.0)) {
+    error(c.args[5].pos, op + ": force must be a positive insertion force, got " +
+                             format_scalar(c.args[5].scalars[0]), out);
+  }
+  for (const auto& g : state_.guards) {
+    error(g.pos, std::string(op_name(g.op)) + " is followed by Insert at " + where(c.pos) +
+                     ", which monitors its own termination; guards apply to Move, Slide " +
+                     "and Pivot only", out);
+  }
+  state_.guards.clear();
+  state_.time_pending = false;
+  set_contact(ContactState::kEstablished, "", c.pos);
 }
 
 std::vector<Diagnostic> validate(const Program& program, const ValidatorState& initial) {

@@ -124,6 +124,18 @@ class Validator {
   void check_free_axes(const Command& c, const Arg& a, std::size_t first_axis, const char* name,
                        std::vector<Diagnostic>& out) const;
   void consume_guards(const Command& motion, std::vector<Diagnostic>& out);
+  void set_contact(ContactState contact, std::string type, SourcePos pos);
+  // check() per construct (or family of constructs).
+  void check_vector_label_args(const Command& c, std::vector<Diagnostic>& out) const;
+  void check_contact_label(const Command& c, std::vector<Diagnostic>& out);
+  void check_create_frame(const Command& c, std::vector<Diagnostic>& out);
+  void check_assign_frame(const Command& c, std::vector<Diagnostic>& out);
+  void check_time(const Command& c, std::vector<Diagnostic>& out);
+  void check_guard(const Command& c, std::vector<Diagnostic>& out);
+  void check_pivot(const Command& c, std::vector<Diagnostic>& out);
+  void check_grasp(const Command& c, std::vector<Diagnostic>& out);
+  void check_tolerance(const Command& c, std::vector<Diagnostic>& out);
+  void check_insert(const Command& c, std::vector<Diagnostic>& out);
 
   ValidatorState state_;
   std::string file_;
