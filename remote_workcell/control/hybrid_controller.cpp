@@ -339,9 +339,8 @@ bool HybridController::track(const Pose& X_WE_target, double dt, std::string* wh
   return true;
 }
 
-void HybridController::cartesian_update(const ControllerInput& in, double dt) {
-  // Filtered wrench in T, its rate, flange acceleration in T. One FK for the sensor pose.
-  const Pose X_WS = flange_in_world(in.q) * params_.X_ES;
+void HybridController::sense(const ControllerInput& in, const Pose& X_WS, double dt) {
+  // Filtered wrench in T, its rate, flange acceleration in T.
   const Vector6 raw = wrench_in_T(in, X_WS);
   const double aw = params_.wrench_filter_s > 0 ? std::min(1.0, dt / params_.wrench_filter_s) : 1.0;
   F_T_ = have_prev_ ? Vector6(F_T_ + aw * (raw - F_T_)) : raw;
@@ -363,124 +362,143 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
   for (int i = 0; i < 6; ++i) {
     if (std::abs(F_T_(i)) > std::abs(report_.peak_F_T(i))) report_.peak_F_T(i) = F_T_(i);
   }
+}
 
-  const double kt = params_.wrist_stiffness_N_per_m.mean();
+HybridController::Admittance HybridController::admittance(const Pose& X_WS) const {
+  Admittance a;
+  a.k_t = params_.wrist_stiffness_N_per_m.mean();
   const double lever = (X_WS.translation() - p_WTo_now()).norm();
-  const double kr = params_.wrist_stiffness_Nm_per_rad.mean() + kt * lever * lever;
-  auto stiffness = [&](int i) { return i < 3 ? kt : kr; };
-  auto admittance_step = [&](int i, double target) {
-    const double vmax = i < 3 ? params_.max_force_speed_m_per_s : params_.max_force_rot_speed_rad_per_s;
-    const double v = std::clamp((target - F_T_(i)) / (stiffness(i) * params_.force_time_constant_s), -vmax, vmax);
-    return v * dt;
-  };
+  a.k_r = params_.wrist_stiffness_Nm_per_rad.mean() + a.k_t * lever * lever;
+  return a;
+}
 
+double HybridController::admittance_step(const Admittance& a, int i, double target,
+                                         double dt) const {
+  const double vmax = i < 3 ? params_.max_force_speed_m_per_s : params_.max_force_rot_speed_rad_per_s;
+  const double v = std::clamp((target - F_T_(i)) / (a.stiffness(i) * params_.force_time_constant_s), -vmax, vmax);
+  return v * dt;
+}
+
+void HybridController::check_safety(const ControllerInput& in, const Pose& X_WS) {
   // Low-level safety: always active.
   const Vector6 F_S_contact = contact_wrench_S(in, X_WS);
   const Vector3 f_S = F_S_contact.head<3>(), t_S = F_S_contact.tail<3>();
-  if (!reacting_) {
-    std::string why;
-    if (f_S.norm() > params_.max_force_N) {
-      why = fmt("safety: |f| = %.1f N exceeds the limit %.1f N", f_S.norm(), params_.max_force_N);
-    } else if (t_S.norm() > params_.max_torque_Nm) {
-      why = fmt("safety: |tau| = %.2f N m exceeds the limit %.2f N m", t_S.norm(), params_.max_torque_Nm);
-    } else if (running_ && prim_.kind == PrimitiveKind::kMove && !prim_.guards.any() &&
-               unexpected_force_N() > params_.free_motion_force_N) {
-      why = fmt("unexpected obstacle: force changed by %.1f N during a free-space Move (limit %.1f N)",
-                unexpected_force_N(), params_.free_motion_force_N);
-    }
-    if (why.empty()) {
-      const Joints e = (q_cmd_ - in.q).cwiseAbs();
-      int j = 0;
-      if (e.maxCoeff(&j) > params_.max_joint_error_rad) {
-        why = "unexpected obstacle: joint " + std::to_string(j + 1) +
-              fmt(" tracking error %.4f rad exceeds %.4f rad (excessive motor torque)", e(j),
-                  params_.max_joint_error_rad);
-      }
-    }
-    if (!why.empty()) {
-      comply_ = f_S.norm() > params_.comply_force_N || force_rate_ > params_.dynamic_force_rate_N_per_s;
-      reacting_ = true;
-      why += comply_ ? fmt("; large or dynamic (|f| %.1f N, df/dt %.0f N/s): complying", f_S.norm(), force_rate_)
-                     : std::string("; small and static: holding position");
-      finish(comply_ ? Termination::kSafetyComply : Termination::kSafetyHold, why, in);
+  std::string why;
+  if (f_S.norm() > params_.max_force_N) {
+    why = fmt("safety: |f| = %.1f N exceeds the limit %.1f N", f_S.norm(), params_.max_force_N);
+  } else if (t_S.norm() > params_.max_torque_Nm) {
+    why = fmt("safety: |tau| = %.2f N m exceeds the limit %.2f N m", t_S.norm(), params_.max_torque_Nm);
+  } else if (running_ && prim_.kind == PrimitiveKind::kMove && !prim_.guards.any() &&
+             unexpected_force_N() > params_.free_motion_force_N) {
+    why = fmt("unexpected obstacle: force changed by %.1f N during a free-space Move (limit %.1f N)",
+              unexpected_force_N(), params_.free_motion_force_N);
+  }
+  if (why.empty()) {
+    const Joints e = (q_cmd_ - in.q).cwiseAbs();
+    int j = 0;
+    if (e.maxCoeff(&j) > params_.max_joint_error_rad) {
+      why = "unexpected obstacle: joint " + std::to_string(j + 1) +
+            fmt(" tracking error %.4f rad exceeds %.4f rad (excessive motor torque)", e(j),
+                params_.max_joint_error_rad);
     }
   }
+  if (!why.empty()) {
+    comply_ = f_S.norm() > params_.comply_force_N || force_rate_ > params_.dynamic_force_rate_N_per_s;
+    reacting_ = true;
+    why += comply_ ? fmt("; large or dynamic (|f| %.1f N, df/dt %.0f N/s): complying", f_S.norm(), force_rate_)
+                   : std::string("; small and static: holding position");
+    finish(comply_ ? Termination::kSafetyComply : Termination::kSafetyHold, why, in);
+  }
+}
 
+void HybridController::advance_task_coordinates(const Admittance& a, double dt) {
   if (reacting_) {
     if (comply_) {
-      for (int i = 0; i < 6; ++i) x_(i) += admittance_step(i, 0.0);
+      for (int i = 0; i < 6; ++i) x_(i) += admittance_step(a, i, 0.0, dt);
     }
-  } else {
-    if (running_) t_ += dt;
-    const double s = profile(t_, plan_T_, plan_ta_, plan_scale_);
-    for (int i = 0; i < 6; ++i) {
-      if (prim_.selection.force[i]) {
-        x_(i) += admittance_step(i, prim_.preload_T(i));
-      } else if (running_) {
-        const double push = prim_.preload_T(i) / stiffness(i);  // P-axis preload (B.2)
-        x_(i) = s * prim_.displacement_T(i) + push;
-      }
-      x_(i) += prim_.velocity_T(i) * dt;
+    return;
+  }
+  if (running_) t_ += dt;
+  const double s = profile(t_, plan_T_, plan_ta_, plan_scale_);
+  for (int i = 0; i < 6; ++i) {
+    if (prim_.selection.force[i]) {
+      x_(i) += admittance_step(a, i, prim_.preload_T(i), dt);
+    } else if (running_) {
+      const double push = prim_.preload_T(i) / a.stiffness(i);  // P-axis preload (B.2)
+      x_(i) = s * prim_.displacement_T(i) + push;
+    }
+    x_(i) += prim_.velocity_T(i) * dt;
+  }
+}
+
+void HybridController::check_guards(const ControllerInput& in) {
+  // Guards, filtered through S' (App. B.2).
+  const Guards& g = prim_.guards;
+  for (int i = 0; i < 6 && running_; ++i) {
+    const bool F = prim_.selection.force[i];
+    if (!F && g.force(i) != 0 && std::abs(F_T_(i)) >= std::abs(g.force(i))) {
+      report_.guard_axis = i;
+      finish(Termination::kGuard,
+             std::string("guard ") + kAxis[i] + fmt(": %.3f reached %.3f", F_T_(i), std::abs(g.force(i))), in);
+    } else if (F && g.position(i) != 0 && std::abs(x_(i) - x_start_(i)) >= std::abs(g.position(i))) {
+      report_.guard_axis = i;
+      finish(Termination::kGuard,
+             std::string("guard ") + kDisp[i] + fmt(": %.4f reached %.4f", x_(i) - x_start_(i), std::abs(g.position(i))), in);
+    } else if (F && g.acceleration(i) != 0 && std::abs(a_T_(i)) >= std::abs(g.acceleration(i))) {
+      report_.guard_axis = i;
+      finish(Termination::kGuard,
+             std::string("guard ") + kAcc[i] + fmt(": %.3f reached %.3f", a_T_(i), std::abs(g.acceleration(i))), in);
     }
   }
+}
 
-  if (running_) {
-    // Guards, filtered through S' (App. B.2).
-    const Guards& g = prim_.guards;
-    for (int i = 0; i < 6 && running_; ++i) {
-      const bool F = prim_.selection.force[i];
-      if (!F && g.force(i) != 0 && std::abs(F_T_(i)) >= std::abs(g.force(i))) {
-        report_.guard_axis = i;
-        finish(Termination::kGuard,
-               std::string("guard ") + kAxis[i] + fmt(": %.3f reached %.3f", F_T_(i), std::abs(g.force(i))), in);
-      } else if (F && g.position(i) != 0 && std::abs(x_(i) - x_start_(i)) >= std::abs(g.position(i))) {
-        report_.guard_axis = i;
-        finish(Termination::kGuard,
-               std::string("guard ") + kDisp[i] + fmt(": %.4f reached %.4f", x_(i) - x_start_(i), std::abs(g.position(i))), in);
-      } else if (F && g.acceleration(i) != 0 && std::abs(a_T_(i)) >= std::abs(g.acceleration(i))) {
-        report_.guard_axis = i;
-        finish(Termination::kGuard,
-               std::string("guard ") + kAcc[i] + fmt(": %.3f reached %.3f", a_T_(i), std::abs(g.acceleration(i))), in);
+void HybridController::check_completion(const ControllerInput& in) {
+  switch (prim_.kind) {
+    case PrimitiveKind::kGrasp:
+      if (in.grasp_detected) {
+        finish(Termination::kCompleted, "grasped", in);
+      } else if (in.gripper_opening_m <= params_.grasp_min_opening_m) {
+        finish(Termination::kGraspFailed,
+               fmt("grasp failed: the fingers closed to %.4f m (limit %.4f m) without a grasp",
+                   in.gripper_opening_m, params_.grasp_min_opening_m),
+               in);
       }
-    }
-  }
-
-  if (running_) {
-    switch (prim_.kind) {
-      case PrimitiveKind::kGrasp:
-        if (in.grasp_detected) {
-          finish(Termination::kCompleted, "grasped", in);
-        } else if (in.gripper_opening_m <= params_.grasp_min_opening_m) {
-          finish(Termination::kGraspFailed,
-                 fmt("grasp failed: the fingers closed to %.4f m (limit %.4f m) without a grasp",
-                     in.gripper_opening_m, params_.grasp_min_opening_m),
+      break;
+    case PrimitiveKind::kRelease:
+      if (in.gripper_opening_m >= opening_cmd_ - 0.002) finish(Termination::kCompleted, "released", in);
+      break;
+    case PrimitiveKind::kHold:
+      finish(Termination::kCompleted, "holding", in);
+      break;
+    default:
+      if (t_ >= plan_T_) {
+        if (prim_.guards.any()) {
+          finish(Termination::kGuardNotMet,
+                 fmt("guard not met within max displacement (%.4f m, %.4f rad)",
+                     plan_scale_ * prim_.displacement_T.head<3>().norm(),
+                     plan_scale_ * prim_.displacement_T.tail<3>().norm()),
                  in);
+        } else if ((q_cmd_ - in.q).cwiseAbs().maxCoeff() < 2e-3 || t_ >= plan_T_ + 0.5) {
+          finish(Termination::kCompleted, "displacement reached", in);
         }
-        break;
-      case PrimitiveKind::kRelease:
-        if (in.gripper_opening_m >= opening_cmd_ - 0.002) finish(Termination::kCompleted, "released", in);
-        break;
-      case PrimitiveKind::kHold:
-        finish(Termination::kCompleted, "holding", in);
-        break;
-      default:
-        if (t_ >= plan_T_) {
-          if (prim_.guards.any()) {
-            finish(Termination::kGuardNotMet,
-                   fmt("guard not met within max displacement (%.4f m, %.4f rad)",
-                       plan_scale_ * prim_.displacement_T.head<3>().norm(),
-                       plan_scale_ * prim_.displacement_T.tail<3>().norm()),
-                   in);
-          } else if ((q_cmd_ - in.q).cwiseAbs().maxCoeff() < 2e-3 || t_ >= plan_T_ + 0.5) {
-            finish(Termination::kCompleted, "displacement reached", in);
-          }
-        }
-        break;
-    }
-    if (running_ && t_ > timeout_) {
-      finish(Termination::kTimeout, fmt("timeout after %.2f s (limit %.2f s)", t_, timeout_), in);
-    }
+      }
+      break;
   }
+  if (running_ && t_ > timeout_) {
+    finish(Termination::kTimeout, fmt("timeout after %.2f s (limit %.2f s)", t_, timeout_), in);
+  }
+}
+
+void HybridController::cartesian_update(const ControllerInput& in, double dt) {
+  const Pose X_WS = flange_in_world(in.q) * params_.X_ES;  // one FK for the sensor pose
+  sense(in, X_WS, dt);
+  // The wrist's admittance is taken before the task coordinates move (its lever is about the
+  // task frame's origin now).
+  const Admittance a = admittance(X_WS);
+  if (!reacting_) check_safety(in, X_WS);
+  advance_task_coordinates(a, dt);
+  if (running_) check_guards(in);
+  if (running_) check_completion(in);
 
   const Pose target = prim_.X_WT * exp_task(x_) * X_TE0_;
   std::string why;

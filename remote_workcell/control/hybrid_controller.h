@@ -195,7 +195,21 @@ class HybridController {
 
  private:
   void finish(Termination t, const std::string& message, const ControllerInput& in);
+  /// The wrist's stiffness per task axis for the admittance of F axes [N/m, N m/rad]: k_r adds
+  /// k_t * lever^2 for rotations about T's origin at `lever` from the sensor.
+  struct Admittance {
+    double k_t = 0.0, k_r = 0.0;
+    double stiffness(int i) const { return i < 3 ? k_t : k_r; }
+  };
   void cartesian_update(const ControllerInput& in, double dt);
+  // The steps of cartesian_update, in order.
+  void sense(const ControllerInput& in, const Pose& X_WS, double dt);
+  Admittance admittance(const Pose& X_WS) const;
+  double admittance_step(const Admittance& a, int i, double target, double dt) const;
+  void check_safety(const ControllerInput& in, const Pose& X_WS);
+  void advance_task_coordinates(const Admittance& a, double dt);
+  void check_guards(const ControllerInput& in);
+  void check_completion(const ControllerInput& in);
   bool track(const Pose& X_WE_target, double dt, std::string* why);
   Vector6 wrench_in_T(const ControllerInput& in) const;
   /// The same with the sensor pose X_WS of in.q already computed (one FK per control step).
