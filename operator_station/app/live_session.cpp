@@ -44,22 +44,6 @@ cmdgen::MotionMode motion_mode(filter::Mode m) {
   return cmdgen::MotionMode::kFree;
 }
 
-/// A contact in W re-expressed in B (points moved, directions rotated).
-world::Contact to_base(const world::Contact& c, const Pose& X_BW) {
-  world::Contact b = c;
-  const auto R = X_BW.linear();
-  b.p_W = X_BW * c.p_W;
-  b.c1_W = X_BW * c.c1_W;
-  b.c2_W = X_BW * c.c2_W;
-  b.pivot_W = X_BW * c.pivot_W;
-  b.n_W = R * c.n_W;
-  b.e_W = R * c.e_W;
-  for (int i = 0; i < c.patch_W.size; ++i) {
-    b.patch_W.corners[static_cast<std::size_t>(i)] = X_BW * c.patch_W.corners[static_cast<std::size_t>(i)];
-  }
-  return b;
-}
-
 scripted::Plan plan_of(const scenario::Scenario& s) {
   if (!s.plan) throw std::invalid_argument(s.source + ": the scenario has no plan: section");
   return scripted::load_plan(*s.plan);
@@ -142,7 +126,7 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
       q_start_(start_configuration(scenario)),
       q_arm_(q_start_),
       op_(plan_of(scenario), loop_params_),
-      gen_(config_.generator),
+      gen_(config_.generator, X_WB_.linear().transpose()),
       supervisor_(config_.supervisor) {
   if (config_.max_recoveries < 0) {
     throw std::invalid_argument("LiveSessionConfig.max_recoveries: must be >= 0, got " +
@@ -388,10 +372,10 @@ void LiveSession::cycle(double t_s) {
   const Pose X_BW = X_WB_.inverse();
   cmdgen::Sample s;
   s.t_s = t_s;
-  s.X_WE = X_BW * world_->X_WE();
+  s.X_BE = X_BW * world_->X_WE();
   s.mode = motion_mode(ls.mode);
   s.contacts.reserve(w.contacts.size());
-  for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
+  for (const auto& c : w.contacts) s.contacts.push_back(cmdgen::contact_in_base(c, X_BW));
   if (s.mode == cmdgen::MotionMode::kPush) {
     const filter::PushState& push = loop_->modes().push();
     const Vector3 p_W = world_->X_WE() * push.p_EoC_E;  // the pushing contact, riding with E
@@ -406,7 +390,7 @@ void LiveSession::cycle(double t_s) {
       cmdgen::InsertRequest r;
       r.peg = world_->held() + ".tip";
       r.hole = e.insert.hole;
-      r.axis_W = X_BW.linear() * -Vector3::UnitZ();
+      r.axis_B = X_BW.linear() * -Vector3::UnitZ();
       r.depth_m = e.insert.depth_m;
       r.clearance_m = std::max(e.insert.clearance_m, 1e-5);  // the generator needs > 0
       s.insert = r;

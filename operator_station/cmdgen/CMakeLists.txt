@@ -2,5 +2,5 @@
 # compliant and guarded motions (§8.3-8.4) from the contact history and the §7-filtered
 # trajectory, and the text form of the uplinked streams. docs/command_generation.md.
 tp_library(tp_cmdgen
-  SOURCES task_frame.cpp commands.cpp command_generator.cpp command_writer.cpp
+  SOURCES contact.cpp task_frame.cpp commands.cpp command_generator.cpp command_writer.cpp
   PUBLIC_DEPS tp_lang tp_world tp_trajectory tp_geometry)

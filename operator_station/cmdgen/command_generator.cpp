@@ -33,7 +33,7 @@ double round_to(double value, double inverse_quantum) {
   return r == 0.0 ? 0.0 : r;
 }
 
-std::vector<ContactKey> keys_of(const std::vector<world::Contact>& contacts) {
+std::vector<ContactKey> keys_of(const std::vector<Contact>& contacts) {
   std::vector<ContactKey> keys;
   keys.reserve(contacts.size());
   for (const auto& c : contacts) keys.push_back(key_of(c));
@@ -47,25 +47,25 @@ bool contains(const std::vector<ContactKey>& sorted, const ContactKey& k) {
 
 // The stream tilts a face/face contact onto an edge or vertex of the same pair (the face is
 // no longer in contact at the end).
-bool is_tilt_off(const std::vector<world::Contact>& start, const world::Contact& landing,
-                 const std::vector<world::Contact>& end) {
+bool is_tilt_off(const std::vector<Contact>& start, const Contact& landing,
+                 const std::vector<Contact>& end) {
   if (landing.type == world::ContactType::face_face) return false;
-  const auto same_pair = [&](const world::Contact& c) {
+  const auto same_pair = [&](const Contact& c) {
     return c.f1.object == landing.f1.object && c.f2.object == landing.f2.object;
   };
-  const bool was_face = std::any_of(start.begin(), start.end(), [&](const world::Contact& c) {
+  const bool was_face = std::any_of(start.begin(), start.end(), [&](const Contact& c) {
     return same_pair(c) && c.type == world::ContactType::face_face;
   });
-  const bool still_face = std::any_of(end.begin(), end.end(), [&](const world::Contact& c) {
+  const bool still_face = std::any_of(end.begin(), end.end(), [&](const Contact& c) {
     return same_pair(c) && c.type == world::ContactType::face_face;
   });
   return was_face && !still_face;
 }
 
 // First contact of `contacts` whose key is not in `old_keys` (by key order: deterministic).
-const world::Contact* first_added(const std::vector<world::Contact>& contacts,
-                                  const std::vector<ContactKey>& old_keys) {
-  const world::Contact* best = nullptr;
+const Contact* first_added(const std::vector<Contact>& contacts,
+                           const std::vector<ContactKey>& old_keys) {
+  const Contact* best = nullptr;
   for (const auto& c : contacts) {
     if (contains(old_keys, key_of(c))) continue;
     if (!best || key_of(c) < key_of(*best)) best = &c;
@@ -73,18 +73,18 @@ const world::Contact* first_added(const std::vector<world::Contact>& contacts,
   return best;
 }
 
-// D = X_WT^-1 * X_WE1 * X_WE0^-1 * X_WT as (p, RPY o): the hybrid controller's increment.
-Six increment(const Pose& X_WT, const Pose& X_WE0, const Pose& X_WE1) {
-  const Pose D = X_WT.inverse() * X_WE1 * X_WE0.inverse() * X_WT;
+// D = X_BT^-1 * X_BE1 * X_BE0^-1 * X_BT as (p, RPY o): the hybrid controller's increment.
+Six increment(const Pose& X_BT, const Pose& X_BE0, const Pose& X_BE1) {
+  const Pose D = X_BT.inverse() * X_BE1 * X_BE0.inverse() * X_BT;
   const geometry::Displacement d = geometry::from_pose(D);
   return {d.t.x(), d.t.y(), d.t.z(), d.r.x(), d.r.y(), d.r.z()};
 }
 
-Pose apply_increment(const Pose& X_WT, const Pose& X_WE0, const Six& v) {
+Pose apply_increment(const Pose& X_BT, const Pose& X_BE0, const Six& v) {
   geometry::Displacement d;
   d.t = Vector3(v[0], v[1], v[2]);
   d.r = Vector3(v[3], v[4], v[5]);
-  Pose X = X_WT * geometry::to_pose(d) * X_WT.inverse() * X_WE0;
+  Pose X = X_BT * geometry::to_pose(d) * X_BT.inverse() * X_BE0;
   X.linear() = geometry::orthonormalize(X.linear());
   return X;
 }
@@ -164,7 +164,24 @@ void validate(const GeneratorConfig& c) {
   decimals(c.axis_decimals, "axis_decimals");
 }
 
-CommandGenerator::CommandGenerator(GeneratorConfig config) : config_(config) {
+namespace {
+
+const Matrix3& checked_rotation(const Matrix3& R_BW) {
+  const bool rotation = R_BW.allFinite() &&
+                        (R_BW.transpose() * R_BW - Matrix3::Identity()).norm() < 1e-9 &&
+                        std::abs(R_BW.determinant() - 1.0) < 1e-9;
+  if (!rotation) {
+    std::ostringstream os;
+    os << "CommandGenerator: R_BW is not a rotation matrix:\n" << R_BW;
+    throw std::invalid_argument(os.str());
+  }
+  return R_BW;
+}
+
+}  // namespace
+
+CommandGenerator::CommandGenerator(GeneratorConfig config, const Matrix3& R_BW)
+    : config_(config), R_BW_(checked_rotation(R_BW)) {
   validate(config_);
   inv_len_ = pow10(config_.length_decimals);
   inv_ang_ = pow10(config_.angle_decimals);
@@ -179,17 +196,17 @@ void CommandGenerator::check_sample(const Sample& s) const {
   } else if (!buffer_.empty() && !(s.t_s > buffer_.back().t_s)) {
     os << "Sample at t_s = " << s.t_s << ": time must increase (previous sample at "
        << buffer_.back().t_s << ")";
-  } else if (!geometry::is_finite(s.X_WE)) {
-    os << "Sample at t_s = " << s.t_s << ": X_WE is not finite";
+  } else if (!geometry::is_finite(s.X_BE)) {
+    os << "Sample at t_s = " << s.t_s << ": X_BE is not finite";
   } else if (s.mode == MotionMode::kPush && !s.push) {
     os << "Sample at t_s = " << s.t_s << ": push mode needs the pushing contact (Sample::push)";
   } else if (s.insert && !(s.insert->depth_m > 0 && s.insert->clearance_m > 0 &&
-                           s.insert->axis_W.norm() > 0)) {
+                           s.insert->axis_B.norm() > 0)) {
     os << "Sample at t_s = " << s.t_s << ": insert request needs depth > 0 (" << s.insert->depth_m
-       << "), clearance > 0 (" << s.insert->clearance_m << ") and a non-zero axis";
+       << "), clearance > 0 (" << s.insert->clearance_m << ") and a non-zero axis_B";
   } else {
     for (const auto& c : s.contacts) {
-      if (!(c.n_W.norm() > 0) || !c.n_W.allFinite() || !c.p_W.allFinite()) {
+      if (!(c.n_B.norm() > 0) || !c.n_B.allFinite() || !c.p_B.allFinite()) {
         os << "Sample at t_s = " << s.t_s << ": contact " << world::describe(c.f1, c.f2)
            << " has no valid normal or contact point";
         break;
@@ -215,7 +232,7 @@ std::vector<GeneratedStream> CommandGenerator::step(const Sample& s) {
     if (g) out.push_back(std::move(*g));
   };
   if (!has_nominal_) {
-    m_.nominal_X_WE = s.X_WE;
+    m_.nominal_X_BE = s.X_BE;
     has_nominal_ = true;
   }
   if (buffer_.empty()) {
@@ -230,12 +247,12 @@ std::vector<GeneratedStream> CommandGenerator::step(const Sample& s) {
       if (!added) {
         // Removed only: a decisive pull along a removed contact's normal leaves it (§6.3.6);
         // otherwise, while sliding, MO slid off the feature (§8.4.1, Figure 17-b).
-        const Pose motion = s.X_WE * last.X_WE.inverse();
+        const Pose motion = s.X_BE * last.X_BE.inverse();
         departure = false;
         for (const auto& c : last.contacts) {
           if (contains(keys, key_of(c))) continue;
-          const Vector3 moved = motion * c.p_W - c.p_W;
-          if (moved.dot(c.n_W.normalized()) >= config_.departure_m) departure = true;
+          const Vector3 moved = motion * c.p_B - c.p_B;
+          if (moved.dot(c.n_B.normalized()) >= config_.departure_m) departure = true;
         }
         if (open_mode_ != MotionMode::kSlide) departure = true;
         // A grasp or release changes what is held, and with it the contacts: nothing slid off.
@@ -304,14 +321,14 @@ std::optional<GeneratedStream> CommandGenerator::close(StreamEnd end, Transition
   }
   if (event && event->insert) {
     const InsertRequest& r = *event->insert;
-    Matrix3 R_WT = Matrix3::Identity();
+    Matrix3 R_BT = Matrix3::Identity();
     if (m_.current_frame == kWrist) {
-      R_WT = m_.nominal_X_WE.linear();
+      R_BT = m_.nominal_X_BE.linear();
     } else {
       for (const auto& f : m_.frames)
-        if (f.name == m_.current_frame) R_WT = f.frame.R_WT;
+        if (f.name == m_.current_frame) R_BT = f.frame.R_BT;
     }
-    const Vector3 a = R_WT.transpose() * r.axis_W.normalized();
+    const Vector3 a = R_BT.transpose() * r.axis_B.normalized();
     g.commands.push_back(build::insert(r.peg, r.hole, round_to(a.x(), inv_axis_),
                                        round_to(a.y(), inv_axis_), round_to(a.z(), inv_axis_),
                                        round_to(r.depth_m, inv_len_),
@@ -328,7 +345,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   const Sample& st = buffer_[state_index_];
   // The contact geometry at the start of the stream: the shared first sample when it is in the
   // same contact state (the frame is where the motion starts), else the state sample.
-  const std::vector<world::Contact>& start_contacts =
+  const std::vector<Contact>& start_contacts =
       keys_of(buffer_.front().contacts) == open_keys_ ? buffer_.front().contacts : st.contacts;
   const Sample& last = buffer_.back();
 
@@ -353,16 +370,16 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
 
   // The contact the stream ends in (kInto): the landing contact, and for the pivot the hint that
   // aligns n_y with it (§8.4.2: the x axis of the task frame is the torque axis).
-  const world::Contact* landing =
+  const Contact* landing =
       transition == Transition::kInto ? first_added(last.contacts, open_keys_) : nullptr;
   // Tilting out of a face/face contact onto one of its edges or corners (§5.7, Figure 5-d/e):
   // the new contact lies in the old face, so the stream is the start of a pivot about it. Its
   // frame, compliance and carried rotation are the new contact's (about the old face's centroid
   // the remote would press half the face into the surface), and nothing lands: no guard.
-  std::vector<world::Contact> tilt_contacts;
+  std::vector<Contact> tilt_contacts;
   if (pivoting && landing && is_tilt_off(start_contacts, *landing, last.contacts)) {
     // The pair's face contact becomes the new edge (or vertex) contact; other contacts stay.
-    for (const world::Contact& c : start_contacts) {
+    for (const Contact& c : start_contacts) {
       const bool same_pair = c.f1.object == landing->f1.object && c.f2.object == landing->f2.object;
       if (!(same_pair && c.type == world::ContactType::face_face)) tilt_contacts.push_back(c);
     }
@@ -370,21 +387,21 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
     landing = nullptr;
     transition = Transition::kNone;
   }
-  const std::vector<world::Contact>& contacts = tilt_contacts.empty() ? start_contacts : tilt_contacts;
-  const int primary = primary_contact(contacts, pivoting, last_primary_);
-  const world::Contact* prim =
+  const std::vector<Contact>& contacts = tilt_contacts.empty() ? start_contacts : tilt_contacts;
+  const int primary = primary_contact(contacts, pivoting, R_BW_, last_primary_);
+  const Contact* prim =
       primary >= 0 ? &contacts[static_cast<std::size_t>(primary)] : nullptr;
   const bool primary_kept =
       prim && std::any_of(last.contacts.begin(), last.contacts.end(),
-                          [&](const world::Contact& c) { return key_of(c) == key_of(*prim); });
-  Vector3 lever_W = Vector3::Zero();  // from the pivot point to where the reaction jumps
+                          [&](const Contact& c) { return key_of(c) == key_of(*prim); });
+  Vector3 lever_B = Vector3::Zero();  // from the pivot point to where the reaction jumps
   if (pivoting && landing && prim) {
-    const Vector3 n = landing->n_W.normalized();
-    const Vector3 d = landing->p_W - prim->p_W;
+    const Vector3 n = landing->n_B.normalized();
+    const Vector3 d = landing->p_B - prim->p_B;
     // Type change (vertex/face -> edge/face, edge/face -> face/face): the landing feature
     // contains the pivot point and its far end is twice as far as its centroid (App. C: the
     // torque jumps by f * l). A separate new contact: its own contact point.
-    lever_W = primary_kept ? d : Vector3(2.0 * (d - d.dot(n) * n));
+    lever_B = primary_kept ? d : Vector3(2.0 * (d - d.dot(n) * n));
   }
 
   // Task frame of the stream (computed on the state sample, as the remote will build it).
@@ -394,8 +411,8 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   std::array<bool, 6> force{};
   if (kind == Kind::kSlide || kind == Kind::kPivot || kind == Kind::kContactMove) {
     std::optional<Vector3> hint;
-    if (pivoting && lever_W.norm() > 1e-9) hint = lever_W;
-    frame = task_frame(contacts, pivoting, hint, last_primary_);
+    if (pivoting && lever_B.norm() > 1e-9) hint = lever_B;
+    frame = task_frame(contacts, pivoting, R_BW_, hint, last_primary_);
     if (kind != Kind::kContactMove) {
       comp = compliance(contacts, primary, frame, pivoting, config_.secondary_min);
       force = comp.force;
@@ -407,15 +424,15 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
     }
   } else if (kind == Kind::kPush) {
     try {
-      frame = pushing_frame(st.push->p_W, st.push->n_p_W, prim->n_W);
+      frame = pushing_frame(st.push->p_B, st.push->n_p_B, prim->n_B);
     } catch (const std::invalid_argument&) {
-      frame = contact_task_frame(*prim);  // degenerate pushing geometry: the support's frame
+      frame = contact_task_frame(*prim, R_BW_);  // degenerate pushing geometry: the support's frame
     }
     preload[0] = build::scalar(1.0, kFPush);  // B.2: preload on a P axis pushes
   }
 
   // §7: compress the samples over the free DOF of the contact state, in the task frame.
-  const Pose X_WT_filter = kind == Kind::kFreeMove ? buffer_.front().X_WE : frame.X_WT();
+  const Pose X_BT_filter = kind == Kind::kFreeMove ? buffer_.front().X_BE : frame.X_BT();
   if (kind == Kind::kSlide) dof = {!force[0], !force[1], !force[2], false, false, false};
   if (kind == Kind::kPivot) dof = {false, false, false, !force[3], !force[4], !force[5]};
   if (kind == Kind::kPush) dof = {true, true, true, false, false, false};
@@ -426,10 +443,10 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
   tunnel.free_dof = dof;
   tunnel.subdivision = config_.subdivision;
   std::vector<trajectory::GeneralizedPosition> gp(buffer_.size());
-  const Pose X_TW = X_WT_filter.inverse();
-  const Matrix3 R_TE0 = (X_TW * buffer_.front().X_WE).linear();
+  const Pose X_TB = X_BT_filter.inverse();
+  const Matrix3 R_TE0 = (X_TB * buffer_.front().X_BE).linear();
   for (std::size_t i = 0; i < buffer_.size(); ++i) {
-    const Pose X_TE = X_TW * buffer_[i].X_WE;
+    const Pose X_TE = X_TB * buffer_[i].X_BE;
     gp[i].t = X_TE.translation();
     gp[i].r = trajectory::rotation_vector(X_TE.linear() * R_TE0.transpose());
   }
@@ -482,14 +499,14 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
     const Sample& b = buffer_[kept[k]];
     const bool final_motion = k + 1 == kept.size();
     std::vector<Command> guards;
-    Pose X_WT_motion = kind == Kind::kFreeMove ? m_.nominal_X_WE : remote_frame.X_WT();
+    Pose X_BT_motion = kind == Kind::kFreeMove ? m_.nominal_X_BE : remote_frame.X_BT();
     std::string target_f1, target_f2;
     double dim_m = 0.0;
     if (pivoting && prim) {
       target_f1 = world::to_string(prim->f1.type);
       target_f2 = world::to_string(prim->f2.type);
       // Informative size when no target contact is reached: the lever arm wrist -> contact.
-      dim_m = std::max(round_to((prim->p_W - a.X_WE.translation()).norm(), inv_len_),
+      dim_m = std::max(round_to((prim->p_B - a.X_BE.translation()).norm(), inv_len_),
                        1.0 / inv_len_);
     }
     if (final_motion && transition == Transition::kInto && landing &&
@@ -498,10 +515,10 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
       // contact force along its normal; the overtravel limit is the stated Tolerance.
       std::vector<Command> frame_cmds;
       const TaskFrame approach =
-          ensure_frame(frame_cmds, task_frame(last.contacts, false, std::nullopt, last_primary_));
+          ensure_frame(frame_cmds, task_frame(last.contacts, false, R_BW_, std::nullopt, last_primary_));
       cmds.insert(cmds.end(), frame_cmds.begin(), frame_cmds.end());
-      X_WT_motion = approach.X_WT();
-      const Vector3 n_T = approach.R_WT.transpose() * landing->n_W.normalized();
+      X_BT_motion = approach.X_BT();
+      const Vector3 n_T = approach.R_BT.transpose() * landing->n_B.normalized();
       const Six g{round_to(n_T.x(), 1e3), round_to(n_T.y(), 1e3), round_to(n_T.z(), 1e3), 0, 0, 0};
       guards.push_back(build::guard(Op::kGuardForce,
                                     build::vector({build::scalar(g[0], kFContact),
@@ -510,7 +527,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
                                     build::number(0)));
     } else if (final_motion && transition == Transition::kInto && landing && kind == Kind::kSlide) {
       // §8.4.1 (Figure 17-a): stop on the force discontinuity along the sliding direction.
-      const Vector3 n_T = remote_frame.R_WT.transpose() * landing->n_W.normalized();
+      const Vector3 n_T = remote_frame.R_BT.transpose() * landing->n_B.normalized();
       std::array<lang::Scalar, 3> f{};
       bool any = false;
       for (int i = 0; i < 3; ++i) {
@@ -524,7 +541,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
     } else if (final_motion && transition == Transition::kInto && landing && pivoting) {
       // §8.4.2 / App. C: the torque about the pivot point jumps by lever x (F_stick n).
       const Vector3 tau_T =
-          remote_frame.R_WT.transpose() * lever_W.cross(landing->n_W.normalized());
+          remote_frame.R_BT.transpose() * lever_B.cross(landing->n_B.normalized());
       std::array<lang::Scalar, 3> tau{};
       bool any = false;
       for (int i = 0; i < 3; ++i) {
@@ -535,7 +552,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
       if (any) guards.push_back(build::guard(Op::kGuardForce, build::number(0), build::vector(tau)));
       target_f1 = world::to_string(landing->f1.type);
       target_f2 = world::to_string(landing->f2.type);
-      dim_m = std::max(round_to(lever_W.norm(), inv_len_), 1.0 / inv_len_);
+      dim_m = std::max(round_to(lever_B.norm(), inv_len_), 1.0 / inv_len_);
     } else if (final_motion && transition == Transition::kSlideOff && kind == Kind::kSlide) {
       // §8.4.1 (Figure 17-b): the supporting feature ends: acceleration on its F axis.
       Six acc{};
@@ -543,7 +560,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
       for (std::size_t i = 0; i < contacts.size(); ++i) {
         const bool kept_contact =
             std::any_of(last.contacts.begin(), last.contacts.end(),
-                        [&](const world::Contact& c) { return key_of(c) == key_of(contacts[i]); });
+                        [&](const Contact& c) { return key_of(c) == key_of(contacts[i]); });
         const int axis = comp.contact_axis[i];
         if (kept_contact || axis < 0) continue;
         acc[static_cast<std::size_t>(axis)] = config_.slide_off_accel_m_per_s2;
@@ -555,9 +572,9 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
     // Move: T6 turns about its own origin, in the task frame's axes (remote_workcell
     // interpreter); Slide and Pivot: about T's origin (the contact point).
     if (kind == Kind::kFreeMove || kind == Kind::kContactMove || kind == Kind::kPush)
-      X_WT_motion.translation() = m_.nominal_X_WE.translation();
+      X_BT_motion.translation() = m_.nominal_X_BE.translation();
     // The increment from the nominal pose to the kept sample, rounded on the carried axes.
-    const Six full = increment(X_WT_motion, m_.nominal_X_WE, b.X_WE);
+    const Six full = increment(X_BT_motion, m_.nominal_X_BE, b.X_BE);
     Six sent{};
     Six nominal = full;
     bool nonzero = false;
@@ -578,7 +595,7 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
       case Kind::kPivot: cmds.push_back(build::pivot(target_f1, target_f2, dim_m, vec_of(sent, 3))); break;
       case Kind::kNone: break;
     }
-    m_.nominal_X_WE = apply_increment(X_WT_motion, m_.nominal_X_WE, nominal);
+    m_.nominal_X_BE = apply_increment(X_BT_motion, m_.nominal_X_BE, nominal);
     // The validator's contact state after the motion (docs/command_language.md §4).
     const bool force_guard = !guards.empty() && guards.front().op == Op::kGuardForce;
     if (kind == Kind::kPivot) {
@@ -606,11 +623,11 @@ void CommandGenerator::generate_motion(std::vector<Command>& out, Transition tra
 TaskFrame CommandGenerator::ensure_frame(std::vector<Command>& out, const TaskFrame& exact,
                                          bool origin_matters) {
   // The frame as it is sent: origin and axes rounded; the remote orthonormalises (App. B.1).
-  const Vector3 o(round_to(exact.p_WoTo_W.x(), inv_len_), round_to(exact.p_WoTo_W.y(), inv_len_),
-                  round_to(exact.p_WoTo_W.z(), inv_len_));
+  const Vector3 o(round_to(exact.p_BoTo_B.x(), inv_len_), round_to(exact.p_BoTo_B.y(), inv_len_),
+                  round_to(exact.p_BoTo_B.z(), inv_len_));
   std::array<Vector3, 3> axes;
   for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) axes[static_cast<std::size_t>(j)](i) = round_to(exact.R_WT(i, j), inv_axis_);
+    for (int i = 0; i < 3; ++i) axes[static_cast<std::size_t>(j)](i) = round_to(exact.R_BT(i, j), inv_axis_);
   }
   Matrix3 R;
   R << axes[0], axes[1], axes[2];
@@ -618,7 +635,7 @@ TaskFrame CommandGenerator::ensure_frame(std::vector<Command>& out, const TaskFr
     if (!origin_matters && f.name == m_.current_frame && f.axes_sent == R) return f.frame;
   }
   for (const auto& f : m_.frames) {
-    if (f.frame.p_WoTo_W == o && f.axes_sent == R) {
+    if (f.frame.p_BoTo_B == o && f.axes_sent == R) {
       if (m_.current_frame != f.name) {
         out.push_back(build::assign_frame(f.name));
         m_.current_frame = f.name;
@@ -634,8 +651,8 @@ TaskFrame CommandGenerator::ensure_frame(std::vector<Command>& out, const TaskFr
   const std::string lz = intern_vector(out, axes[2]);
   out.push_back(build::create_frame(f.name, lo, lx, ly, lz));
   out.push_back(build::assign_frame(f.name));
-  f.frame.p_WoTo_W = o;
-  f.frame.R_WT = geometry::orthonormalize(R);
+  f.frame.p_BoTo_B = o;
+  f.frame.R_BT = geometry::orthonormalize(R);
   f.axes_sent = R;
   m_.frames.push_back(f);
   m_.current_frame = f.name;

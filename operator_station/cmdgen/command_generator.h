@@ -36,15 +36,19 @@
 // the motion's start, this is the seed's Δd of Eq. 2); Pivot turns about T's origin, the contact
 // point; Slide only translates.
 //
+// Frames: every Sample quantity and every number sent is in the robot base B, the language's KB
+// (contact.h, sample.h); R_BW (the world's axes in B) orients the rules that prefer a world
+// direction (gravity).
+//
 // A plain step object: no clocks, threads or printing. Numbers are rounded to configurable
 // decimals (the stream is symbolic; the remote cannot use more than the model's accuracy); the
 // generator tracks the nominal pose the commands produce so rounding does not accumulate.
 
 #include "common/lang/ast.h"
 #include "common/lang/validator.h"
+#include "operator_station/cmdgen/sample.h"
 #include "operator_station/cmdgen/task_frame.h"
 #include "operator_station/trajectory/trajectory_filter.h"
-#include "operator_station/world/contact.h"
 
 #include <cstdint>
 #include <map>
@@ -53,55 +57,6 @@
 #include <vector>
 
 namespace teleprog::cmdgen {
-
-/// The elementary motion classes of seed §6.1 as the operator selected them (the station maps
-/// filter::Mode onto this: push_align -> kPivot).
-enum class MotionMode : std::uint8_t {
-  kFree,                   ///< §6.2 general motion (t, r)
-  kFreeFrozenOrientation,  ///< §6.2 (t, 0)
-  kFreeFrozenPosition,     ///< §6.2 (0, r)
-  kFreeze,                 ///< §6.3.5 no motion
-  kSlide,                  ///< §6.3.6-6.3.7
-  kPivot,                  ///< §6.3.8-6.3.9
-  kPush,                   ///< §6.4
-};
-const char* to_string(MotionMode mode);
-
-/// A gripper event of the operator at this sample (after the sample's motion).
-struct GripperEvent {
-  enum class Kind : std::uint8_t { kGrasp, kRelease };
-  Kind kind = Kind::kGrasp;
-  std::string feature1;  ///< Grasp: world-model feature label touched by finger 1 ("peg.side1")
-  std::string feature2;  ///< Grasp: feature touched by finger 2
-};
-
-/// A request for the high-level Insert procedure (§8) gathered at this sample.
-struct InsertRequest {
-  std::string peg;   ///< feature label of the held peg, e.g. "peg.tip"
-  std::string hole;  ///< feature label of the hole
-  Vector3 axis_W = -Vector3::UnitZ();  ///< insertion direction in W (normalised by the remote)
-  double depth_m = 0.0;                ///< > 0
-  double clearance_m = 0.0;            ///< > 0
-};
-
-/// Pushing state at a sample in kPush mode (filter::PushState): the pushing contact.
-struct PushContact {
-  Vector3 p_W = Vector3::Zero();    ///< pushing contact point (feature centroid), W [m]
-  Vector3 n_p_W = Vector3::UnitX(); ///< pushing contact normal, from the pushed object to MO
-};
-
-/// One world step of the station (the recorded history is a sequence of these).
-struct Sample {
-  double t_s = 0.0;                   ///< mission time [s], strictly increasing
-  Pose X_WE = Pose::Identity();       ///< achieved wrist pose after the step
-  MotionMode mode = MotionMode::kFree;
-  /// Wanted contacts after the step (world::StepResult::contacts). While pushing: the contacts
-  /// of the pushed object (it is rigidly attached to E).
-  std::vector<world::Contact> contacts;
-  std::optional<PushContact> push;      ///< required in kPush mode
-  std::optional<GripperEvent> gripper;  ///< at most one per sample
-  std::optional<InsertRequest> insert;
-};
 
 /// Why a stream was closed.
 enum class StreamEnd : std::uint8_t {
@@ -165,12 +120,14 @@ void validate(const GeneratorConfig& config);
 
 class CommandGenerator {
  public:
-  /// @throws std::invalid_argument (validate).
-  explicit CommandGenerator(GeneratorConfig config = {});
+  /// R_BW: the world's axes in the robot base B (identity when the base is not rotated in W).
+  /// @throws std::invalid_argument (validate), or for an R_BW that is not a rotation.
+  explicit CommandGenerator(GeneratorConfig config = {},
+                            const Matrix3& R_BW = Matrix3::Identity());
 
   /// Adds one sample; returns the streams it completes, in order (0, 1 or 2).
   /// @throws std::invalid_argument if t_s does not increase, the pose is not finite, a kPush
-  /// sample has no push contact, or an insert request has depth or clearance <= 0.
+  /// sample has no push contact, or an insert request has a zero axis or depth or clearance <= 0.
   std::vector<GeneratedStream> step(const Sample& sample);
   /// Closes the stream in progress (end of the history). Returns it unless it is empty.
   std::optional<GeneratedStream> flush();
@@ -181,8 +138,8 @@ class CommandGenerator {
   void reset();
 
   const GeneratorConfig& config() const { return config_; }
-  /// The pose the commands generated so far take the wrist to (nominally).
-  const Pose& nominal_X_WE() const { return m_.nominal_X_WE; }
+  /// The pose of E in B the commands generated so far take the wrist to (nominally).
+  const Pose& nominal_X_BE() const { return m_.nominal_X_BE; }
 
  private:
   enum class Transition : std::uint8_t { kNone, kInto, kSlideOff };
@@ -202,7 +159,7 @@ class CommandGenerator {
     bool tolerance_stated = false;
     lang::ContactState contact = lang::ContactState::kNone;
     std::string contact_type;
-    Pose nominal_X_WE = Pose::Identity();
+    Pose nominal_X_BE = Pose::Identity();
   };
 
   void open(std::vector<Sample> samples);
@@ -223,6 +180,7 @@ class CommandGenerator {
   void check_sample(const Sample& s) const;
 
   GeneratorConfig config_;
+  Matrix3 R_BW_ = Matrix3::Identity();
   double inv_len_ = 1e5, inv_ang_ = 1e5, inv_time_ = 1e3, inv_axis_ = 1e6;
   std::vector<Sample> buffer_;  // samples of the open stream; [0] may be shared
   std::size_t state_index_ = 0; // the sample whose contacts and mode define the open stream

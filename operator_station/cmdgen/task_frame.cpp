@@ -1,6 +1,7 @@
 #include "operator_station/cmdgen/task_frame.h"
 
 #include "common/geometry/displacement.h"
+#include "operator_station/cmdgen/detail/rounding.h"
 
 #include <cmath>
 #include <sstream>
@@ -20,18 +21,15 @@ std::optional<Vector3> in_plane(const Vector3& v, const Vector3& n_unit) {
   return Vector3(proj / len);
 }
 
-int order_sum(const world::Contact& c) {
+int order_sum(const Contact& c) {
   return world::order(c.f1.type) + world::order(c.f2.type);
 }
 
-double round_to(double value, double inverse_quantum) {
-  const double r = std::round(value * inverse_quantum) / inverse_quantum;
-  return r == 0.0 ? 0.0 : r;  // no -0 in the text
-}
+using detail::round_to;
 
 }  // namespace
 
-Pose TaskFrame::X_WT() const { return geometry::make_pose(R_WT, p_WoTo_W); }
+Pose TaskFrame::X_BT() const { return geometry::make_pose(R_BT, p_BoTo_B); }
 
 ContactClass contact_class(world::ContactType type) {
   using T = world::ContactType;
@@ -44,22 +42,23 @@ ContactClass contact_class(world::ContactType type) {
   }
 }
 
-ContactKey key_of(const world::Contact& c) {
+ContactKey key_of(const Contact& c) {
   return {c.f1.object, static_cast<int>(c.f1.type), c.f1.index,
           c.f2.object, static_cast<int>(c.f2.type), c.f2.index};
 }
 
-int primary_contact(const std::vector<world::Contact>& contacts, bool pivoting,
+int primary_contact(const std::vector<Contact>& contacts, bool pivoting, const Matrix3& R_BW,
                     const std::optional<ContactKey>& preferred) {
+  const Vector3 up_B = R_BW.col(2);  // z_W, against gravity
   int best = -1;
-  auto better = [&](const world::Contact& c, const world::Contact& b) {
+  auto better = [&](const Contact& c, const Contact& b) {
     const int oc = order_sum(c), ob = order_sum(b);
     if (oc != ob) return pivoting ? oc < ob : oc > ob;
     if (preferred) {
       const bool pc = key_of(c) == *preferred, pb = key_of(b) == *preferred;
       if (pc != pb) return pc;
     }
-    const double uc = c.n_W.normalized().z(), ub = b.n_W.normalized().z();
+    const double uc = c.n_B.normalized().dot(up_B), ub = b.n_B.normalized().dot(up_B);
     if (std::abs(uc - ub) > 1e-9) return uc > ub;
     return key_of(c) < key_of(b);
   };
@@ -70,63 +69,64 @@ int primary_contact(const std::vector<world::Contact>& contacts, bool pivoting,
   return best;
 }
 
-std::optional<Vector3> contact_edge(const world::Contact& c) {
-  if (!(c.n_W.norm() > 0)) return std::nullopt;
-  return in_plane(c.e_W, c.n_W.normalized());
+std::optional<Vector3> contact_edge(const Contact& c) {
+  if (!(c.n_B.norm() > 0)) return std::nullopt;
+  return in_plane(c.e_B, c.n_B.normalized());
 }
 
-TaskFrame contact_task_frame(const world::Contact& c, const std::optional<Vector3>& hint_W) {
-  if (!(c.n_W.norm() > 0) || !c.n_W.allFinite()) {
+TaskFrame contact_task_frame(const Contact& c, const Matrix3& R_BW,
+                             const std::optional<Vector3>& hint_B) {
+  if (!(c.n_B.norm() > 0) || !c.n_B.allFinite()) {
     std::ostringstream os;
     os << "contact_task_frame: contact " << world::describe(c.f1, c.f2)
-       << " has no constraint normal (n_W = " << c.n_W.transpose() << ")";
+       << " has no constraint normal (n_B = " << c.n_B.transpose() << ")";
     throw std::invalid_argument(os.str());
   }
-  const Vector3 z = c.n_W.normalized();
+  const Vector3 z = c.n_B.normalized();
   std::optional<Vector3> y = contact_edge(c);
-  if (!y && hint_W) y = in_plane(*hint_W, z);
-  if (!y) y = in_plane(Vector3::UnitY(), z);
-  if (!y) y = in_plane(Vector3::UnitZ(), z);
+  if (!y && hint_B) y = in_plane(*hint_B, z);
+  if (!y) y = in_plane(R_BW.col(1), z);  // W's y, then W's z
+  if (!y) y = in_plane(R_BW.col(2), z);
   TaskFrame f;
-  f.p_WoTo_W = c.p_W;
-  f.R_WT = geometry::frame_from_y_z(*y, z);  // {y x z, y, z}, App. A.2
+  f.p_BoTo_B = c.p_B;
+  f.R_BT = geometry::frame_from_y_z(*y, z);  // {y x z, y, z}, App. A.2
   return f;
 }
 
-TaskFrame task_frame(const std::vector<world::Contact>& contacts, bool pivoting,
-                     const std::optional<Vector3>& hint_W,
+TaskFrame task_frame(const std::vector<Contact>& contacts, bool pivoting, const Matrix3& R_BW,
+                     const std::optional<Vector3>& hint_B,
                      const std::optional<ContactKey>& preferred) {
-  const int p = primary_contact(contacts, pivoting, preferred);
+  const int p = primary_contact(contacts, pivoting, R_BW, preferred);
   if (p < 0) throw std::invalid_argument("task_frame: the contact set is empty");
-  const world::Contact& primary = contacts[static_cast<std::size_t>(p)];
-  if (contact_edge(primary) || hint_W || contacts.size() == 1 || pivoting)
-    return contact_task_frame(primary, hint_W);
+  const Contact& primary = contacts[static_cast<std::size_t>(p)];
+  if (contact_edge(primary) || hint_B || contacts.size() == 1 || pivoting)
+    return contact_task_frame(primary, R_BW, hint_B);
   // No edge on the primary: align n_y with the crease of the primary and a secondary contact.
-  const Vector3 n_p = primary.n_W.normalized();
+  const Vector3 n_p = primary.n_B.normalized();
   for (std::size_t i = 0; i < contacts.size(); ++i) {
-    if (static_cast<int>(i) == p || !(contacts[i].n_W.norm() > 0)) continue;
-    const Vector3 crease = contacts[i].n_W.normalized().cross(n_p);
-    if (crease.norm() >= kMinInPlane) return contact_task_frame(primary, Vector3(crease));
+    if (static_cast<int>(i) == p || !(contacts[i].n_B.norm() > 0)) continue;
+    const Vector3 crease = contacts[i].n_B.normalized().cross(n_p);
+    if (crease.norm() >= kMinInPlane) return contact_task_frame(primary, R_BW, Vector3(crease));
   }
-  return contact_task_frame(primary);
+  return contact_task_frame(primary, R_BW);
 }
 
-TaskFrame pushing_frame(const Vector3& p_pushing_W, const Vector3& n_p_W, const Vector3& n_s_W) {
-  const Vector3 ns = n_s_W.normalized();
-  const Vector3 y = n_p_W.cross(ns);
+TaskFrame pushing_frame(const Vector3& p_pushing_B, const Vector3& n_p_B, const Vector3& n_s_B) {
+  const Vector3 ns = n_s_B.normalized();
+  const Vector3 y = n_p_B.cross(ns);
   if (!(y.norm() > 1e-6) || !y.allFinite()) {
     std::ostringstream os;
-    os << "pushing_frame: pushing normal " << n_p_W.transpose() << " and sliding normal "
-       << n_s_W.transpose() << " are parallel (Eq. 26 needs an angle alpha > 0)";
+    os << "pushing_frame: pushing normal " << n_p_B.transpose() << " and sliding normal "
+       << n_s_B.transpose() << " are parallel (Eq. 26 needs an angle alpha > 0)";
     throw std::invalid_argument(os.str());
   }
   TaskFrame f;
-  f.p_WoTo_W = p_pushing_W;
-  f.R_WT = geometry::frame_from_y_z(y, ns);  // n_x = y x z = ((n_p x n_s) x n_s)*
+  f.p_BoTo_B = p_pushing_B;
+  f.R_BT = geometry::frame_from_y_z(y, ns);  // n_x = y x z = ((n_p x n_s) x n_s)*
   return f;
 }
 
-Compliance compliance(const std::vector<world::Contact>& contacts, int primary,
+Compliance compliance(const std::vector<Contact>& contacts, int primary,
                       const TaskFrame& frame, bool pivoting, double secondary_min) {
   Compliance c;
   c.contact_axis.assign(contacts.size(), -1);
@@ -142,7 +142,7 @@ Compliance compliance(const std::vector<world::Contact>& contacts, int primary,
   if (pivoting) return c;
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     if (static_cast<int>(i) == primary) continue;
-    const Vector3 n_T = frame.R_WT.transpose() * contacts[i].n_W.normalized();
+    const Vector3 n_T = frame.R_BT.transpose() * contacts[i].n_B.normalized();
     const int axis = std::abs(n_T.x()) >= std::abs(n_T.y()) ? 0 : 1;
     if (std::abs(n_T(axis)) < secondary_min) {
       // Parallel to the primary (e.g. a second face/face on the same plane): z keeps it.

@@ -3,9 +3,9 @@
 // virtual world (contact.h, §5.5-5.6, constraint normals of §6.3.2).
 //
 // For one elementary contact the task frame F_T = {p; n_x, n_y, n_z} is
-//  - origin p: the centroid of the contact feature (world::Contact::p_W);
+//  - origin p: the centroid of the contact feature (Contact::p_B);
 //  - n_z: the constraint normal n (away from the environment feature, towards MO);
-//  - n_y: along the edge when the contact involves one (world::Contact::e_W, made orthogonal to
+//  - n_y: along the edge when the contact involves one (Contact::e_B, made orthogonal to
 //    n_z); otherwise a direction in the contact plane: the projection of a `hint` when one is
 //    given (e.g. the edge that a pivot will bring down, §8.4.2), else of W's y axis (W's z axis
 //    when n is close to W's y);
@@ -17,10 +17,12 @@
 // first secondary contact whose normal is not parallel (so motion along n_y keeps both contacts
 // and n_x points into the secondary feature). docs/command_generation.md discusses the choice.
 //
-// All vectors are in the world frame W (the seed's reference frame B).
+// All vectors are in the robot base B (the language's KB, the seed's reference frame B;
+// contact.h). The rules that prefer a direction of the world (W's y and z above, the tie-break
+// towards the supporting surface in primary_contact()) take W's axes in B from R_BW, so the
+// frame does not depend on how the robot is mounted.
 
-#include "common/geometry/pose.h"
-#include "operator_station/world/contact.h"
+#include "operator_station/cmdgen/contact.h"
 
 #include <array>
 #include <optional>
@@ -30,18 +32,14 @@
 
 namespace teleprog::cmdgen {
 
-using geometry::Matrix3;
-using geometry::Pose;
-using geometry::Vector3;
-
-/// F_T in W: origin p_WoTo_W [m] and rotation R_WT (columns n_x, n_y, n_z).
+/// F_T in B: origin p_BoTo_B [m] and rotation R_BT (columns n_x, n_y, n_z).
 struct TaskFrame {
-  Vector3 p_WoTo_W = Vector3::Zero();
-  Matrix3 R_WT = Matrix3::Identity();
-  Pose X_WT() const;
-  Vector3 n_x() const { return R_WT.col(0); }
-  Vector3 n_y() const { return R_WT.col(1); }
-  Vector3 n_z() const { return R_WT.col(2); }
+  Vector3 p_BoTo_B = Vector3::Zero();
+  Matrix3 R_BT = Matrix3::Identity();
+  Pose X_BT() const;
+  Vector3 n_x() const { return R_BT.col(0); }
+  Vector3 n_y() const { return R_BT.col(1); }
+  Vector3 n_z() const { return R_BT.col(2); }
 };
 
 /// Figure 6 classes (§6.3.8 (a)-(c), §8.3): point, line or plane contact.
@@ -51,36 +49,37 @@ ContactClass contact_class(world::ContactType type);
 /// Identity of an elementary contact: the two features (object, type, index each). A contact is
 /// "added" or "removed" (§8) when its key appears or disappears between two world steps.
 using ContactKey = std::tuple<int, int, int, int, int, int>;
-ContactKey key_of(const world::Contact& contact);
+ContactKey key_of(const Contact& contact);
 
 /// The contact the frame is built on; -1 for an empty set. The highest-order contact (plane >
 /// line > point), or with `pivoting` the lowest-order one; ties go to `preferred` when present
 /// (the previous primary, so the frame stays put when a contact is added), then to the normal
-/// most opposed to gravity (largest n . z_W: the supporting surface), then to the smaller key.
-int primary_contact(const std::vector<world::Contact>& contacts, bool pivoting,
+/// most opposed to gravity (largest n . z_W, z_W = R_BW's z column: the supporting surface),
+/// then to the smaller key.
+int primary_contact(const std::vector<Contact>& contacts, bool pivoting, const Matrix3& R_BW,
                     const std::optional<ContactKey>& preferred = std::nullopt);
 
 /// The edge direction of the contact made orthogonal to its normal, unit; nullopt when the
-/// contact has no edge (e_W zero or parallel to n_W).
-std::optional<Vector3> contact_edge(const world::Contact& contact);
+/// contact has no edge (e_B zero or parallel to n_B).
+std::optional<Vector3> contact_edge(const Contact& contact);
 
-/// §8.2 frame of a single contact. `hint_W`, when set and not parallel to the normal, gives n_y
-/// for contacts without an edge. Precondition: contact.n_W is non-zero (throws
-/// std::invalid_argument naming the contact otherwise).
-TaskFrame contact_task_frame(const world::Contact& contact,
-                             const std::optional<Vector3>& hint_W = std::nullopt);
+/// §8.2 frame of a single contact; R_BW gives W's axes in B for the default n_y. `hint_B`, when
+/// set and not parallel to the normal, gives n_y for contacts without an edge. Precondition:
+/// contact.n_B is non-zero (throws std::invalid_argument naming the contact otherwise).
+TaskFrame contact_task_frame(const Contact& contact, const Matrix3& R_BW,
+                             const std::optional<Vector3>& hint_B = std::nullopt);
 
 /// Frame of a contact set (primary contact + crease rule above). Throws std::invalid_argument
 /// for an empty set.
-TaskFrame task_frame(const std::vector<world::Contact>& contacts, bool pivoting,
-                     const std::optional<Vector3>& hint_W = std::nullopt,
+TaskFrame task_frame(const std::vector<Contact>& contacts, bool pivoting, const Matrix3& R_BW,
+                     const std::optional<Vector3>& hint_B = std::nullopt,
                      const std::optional<ContactKey>& preferred = std::nullopt);
 
 /// The pushing frame of §6.4.1, Eq. 26: origin at the pushing contact point, n_x =
 /// ((n_p x n_s) x n_s)* (the sliding direction d_s), n_y = (n_p x n_s)*, n_z = n_s, with n_p the
 /// pushing contact normal (from the pushed object towards MO) and n_s the normal of the
 /// supporting face/face contact. Throws std::invalid_argument when n_p and n_s are parallel.
-TaskFrame pushing_frame(const Vector3& p_pushing_W, const Vector3& n_p_W, const Vector3& n_s_W);
+TaskFrame pushing_frame(const Vector3& p_pushing_B, const Vector3& n_p_B, const Vector3& n_s_B);
 
 /// §8.3 hybrid set-up of a compliant motion in the task frame of `primary`.
 struct Compliance {
@@ -100,7 +99,7 @@ struct Compliance {
 /// rx and ry F (§8.3). In slide mode each secondary contact whose normal has a component of at
 /// least `secondary_min` along x or y of T also gets that axis force controlled, preload
 /// -n_s component (rounded to 1e-3). Coefficients are rounded so the text stays short.
-Compliance compliance(const std::vector<world::Contact>& contacts, int primary,
+Compliance compliance(const std::vector<Contact>& contacts, int primary,
                       const TaskFrame& frame, bool pivoting, double secondary_min = 0.5);
 
 }  // namespace teleprog::cmdgen

@@ -12,26 +12,26 @@
 
 namespace teleprog::cmdgen::testing {
 
-inline world::Contact make_contact(world::FeatureType t1, int index1, world::FeatureType t2,
-                                   int index2, world::ContactType type, const Vector3& p_W,
-                                   const Vector3& n_W, const Vector3& e_W = Vector3::Zero(),
-                                   int object2 = 0) {
-  world::Contact c;
+/// A contact in B (the tests' histories put the robot base at W's origin, unrotated, unless
+/// they say otherwise).
+inline Contact make_contact(world::FeatureType t1, int index1, world::FeatureType t2, int index2,
+                            world::ContactType type, const Vector3& p_B, const Vector3& n_B,
+                            const Vector3& e_B = Vector3::Zero(), int object2 = 0) {
+  Contact c;
   c.f1 = {1, t1, index1, world::Convexity::convex};
   c.f2 = {object2, t2, index2, world::Convexity::convex};
   c.type = type;
-  c.p_W = c.c1_W = p_W;
-  c.c2_W = p_W;
-  c.n_W = n_W;
-  c.e_W = e_W;
+  c.p_B = p_B;
+  c.n_B = n_B;
+  c.e_B = e_B;
   return c;
 }
 
-inline Sample make_sample(double t_s, const Pose& X_WE, MotionMode mode,
-                          std::vector<world::Contact> contacts = {}) {
+inline Sample make_sample(double t_s, const Pose& X_BE, MotionMode mode,
+                          std::vector<Contact> contacts = {}) {
   Sample s;
   s.t_s = t_s;
-  s.X_WE = X_WE;
+  s.X_BE = X_BE;
   s.mode = mode;
   s.contacts = std::move(contacts);
   return s;

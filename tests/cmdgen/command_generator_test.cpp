@@ -91,7 +91,7 @@ std::vector<Sample> vertex_pivot_history(double l, double theta, const Vector3& 
     const double phi = theta * min_jerk(static_cast<double>(i) / n);
     const Matrix3 R = rot_x(-phi) * R0;
     const bool landed = i == n;
-    std::vector<world::Contact> contacts;
+    std::vector<Contact> contacts;
     if (landed) {
       contacts.push_back(make_contact(FeatureType::edge, 0, FeatureType::face, 0,
                                       ContactType::edge_face, p1 + Vector3(0, l / 2, 0),
@@ -143,7 +143,7 @@ TEST(ContactChanges, TiltingAFaceOntoOneOfItsEdgesPivotsAboutThatEdgeWithoutAGua
   for (int i = 0; i <= 10; ++i) {
     const double phi = 0.05 * i / 10.0;
     const Matrix3 R = rot_x(phi);
-    std::vector<world::Contact> contacts;
+    std::vector<Contact> contacts;
     if (i < 10) {
       contacts.push_back(make_contact(FeatureType::face, 0, FeatureType::face, 0, ContactType::face_face,
                                       Vector3::Zero(), Vector3::UnitZ()));
@@ -269,7 +269,7 @@ TEST(FreeSpace, RoundingDoesNotAccumulateOverManyMoves) {
     for (const auto& c : s.commands) moves += c.op == lang::Op::kMove;
   EXPECT_GE(moves, 39u);
   // 0.5e-5 per axis from the last rounding, 3 axes.
-  EXPECT_LT((gen.nominal_X_WE().translation() - h.back().X_WE.translation()).norm(),
+  EXPECT_LT((gen.nominal_X_BE().translation() - h.back().X_BE.translation()).norm(),
             std::sqrt(3.0) * 0.5e-5 + 1e-12);
   expect_valid(streams);
 }
@@ -283,7 +283,7 @@ std::vector<Sample> approach_history(const Vector3& start, const Vector3& contac
     const double s = min_jerk(static_cast<double>(i) / n);
     const Vector3 c = start + s * (contact_point - start);
     const bool touching = i == n;
-    std::vector<world::Contact> contacts;
+    std::vector<Contact> contacts;
     if (touching) {
       contacts.push_back(make_contact(FeatureType::face, 5, FeatureType::face, 0,
                                       ContactType::face_face, contact_point, Vector3::UnitZ()));
@@ -320,9 +320,9 @@ TEST(GuardedApproach, MoveWithRotationInTheContactFrameTurnsAboutTheWrist) {
   // origin at the contact) the workcell turns T6 about its own origin and translates it by p in
   // the frame's axes: applying (p, o) so must reach the contact pose.
   auto h = approach_history(Vector3(0.25, 0.05, 0.06), Vector3(0.2, 0.1, 0.0));
-  const Pose X0 = h.front().X_WE;
+  const Pose X0 = h.front().X_BE;
   for (std::size_t i = 0; i < h.size(); ++i)
-    h[i].X_WE.linear() = rot_z(0.2 * min_jerk(static_cast<double>(i) / (h.size() - 1)));
+    h[i].X_BE.linear() = rot_z(0.2 * min_jerk(static_cast<double>(i) / (h.size() - 1)));
   CommandGenerator gen;
   const auto streams = run(gen, h);
   ASSERT_EQ(streams.size(), 1u);
@@ -337,8 +337,8 @@ TEST(GuardedApproach, MoveWithRotationInTheContactFrameTurnsAboutTheWrist) {
   const Vector3 p_end = X0.translation() + p;  // frame axes = W axes
   const Matrix3 R_end = geometry::rpy_to_matrix(o) * X0.linear();
   // 1e-5 rounding per component (length and angle decimals).
-  EXPECT_LT((p_end - h.back().X_WE.translation()).norm(), 1e-5);
-  EXPECT_LT((R_end - h.back().X_WE.linear()).norm(), 2e-5);
+  EXPECT_LT((p_end - h.back().X_BE.translation()).norm(), 1e-5);
+  EXPECT_LT((R_end - h.back().X_BE.linear()).norm(), 2e-5);
   expect_valid(streams);
 }
 
@@ -391,19 +391,19 @@ TEST(StreamBoundaries, NewStreamsOnContactAddedModeChangeMaxTimeAndContactRemove
   CommandGenerator gen(config);
   std::vector<Sample> h;
   double t = 0.0;
-  auto add = [&](const Vector3& p, MotionMode mode, std::vector<world::Contact> c) {
+  auto add = [&](const Vector3& p, MotionMode mode, std::vector<Contact> c) {
     h.push_back(make_sample(t, geometry::make_pose(Matrix3::Identity(), p), mode, std::move(c)));
     t += 1.0 / kRate;
   };
   auto table = [](const Vector3& c) {
-    return std::vector<world::Contact>{make_contact(FeatureType::face, 5, FeatureType::face, 0,
+    return std::vector<Contact>{make_contact(FeatureType::face, 5, FeatureType::face, 0,
                                                     ContactType::face_face, c, Vector3::UnitZ())};
   };
   const Vector3 off(0, 0, 0.1);  // wrist above the contact face centroid
   // 3 s of free motion down to the table (contact added at t = 3 s).
   for (int i = 0; i <= 90; ++i) {
     const Vector3 c(0.1 * i / 90.0, 0.0, 0.2 * (1.0 - min_jerk(i / 90.0)));
-    add(c + off, i == 90 ? MotionMode::kFreeze : MotionMode::kFree, i == 90 ? table(c) : std::vector<world::Contact>{});
+    add(c + off, i == 90 ? MotionMode::kFreeze : MotionMode::kFree, i == 90 ? table(c) : std::vector<Contact>{});
   }
   // 0.5 s freeze, then 1 s slide along y.
   const Vector3 c0(0.1, 0.0, 0.0);
@@ -462,8 +462,8 @@ TEST(StreamBoundaries, MaximumStreamTimeIsConfigurable) {
   }
 }
 
-std::vector<world::Contact> table_and_wall(const Vector3& c_table, bool wall) {
-  std::vector<world::Contact> c{make_contact(FeatureType::face, 5, FeatureType::face, 0,
+std::vector<Contact> table_and_wall(const Vector3& c_table, bool wall) {
+  std::vector<Contact> c{make_contact(FeatureType::face, 5, FeatureType::face, 0,
                                              ContactType::face_face, c_table, Vector3::UnitZ())};
   if (wall) {
     c.push_back(make_contact(FeatureType::face, 2, FeatureType::face, 0, ContactType::face_face,
@@ -518,7 +518,7 @@ TEST(ContactChanges, SlidingOffTheSupportIsGuardedByAccelerationOnTheForceAxis) 
   std::vector<Sample> h;
   for (int i = 0; i <= 30; ++i) {
     const Vector3 c(0.0, 0.05 * min_jerk(i / 30.0), 0.0);
-    std::vector<world::Contact> contacts;
+    std::vector<Contact> contacts;
     if (i < 30) contacts.push_back(make_contact(FeatureType::edge, 1, FeatureType::face, 0,
                                                 ContactType::edge_face, c, Vector3::UnitZ(),
                                                 Vector3::UnitY()));
@@ -548,7 +548,7 @@ TEST(ContactChanges, AReleaseThatEndsTheContactsIsNotASlideOff) {
                             {make_contact(FeatureType::face, 5, FeatureType::face, 0, ContactType::face_face, c,
                                           Vector3::UnitZ())}));
   }
-  h.push_back(make_sample(31 / kRate, h.back().X_WE, MotionMode::kSlide, {}));
+  h.push_back(make_sample(31 / kRate, h.back().X_BE, MotionMode::kSlide, {}));
   h.back().gripper = GripperEvent{GripperEvent::Kind::kRelease, "", ""};
   CommandGenerator gen;
   const auto streams = run(gen, h);
@@ -587,11 +587,11 @@ TEST(Effector, GraspReleaseAndInsertAreEmittedAtTheirSamples) {
     h.push_back(make_sample(i / kRate, geometry::make_pose(Matrix3::Identity(), Vector3(0, 0, 0.3 - 0.002 * i)),
                             MotionMode::kFree));
   h.back().gripper = GripperEvent{GripperEvent::Kind::kGrasp, "peg.side1", "peg.side2"};
-  h.push_back(make_sample(31 / kRate, h.back().X_WE, MotionMode::kFree));
+  h.push_back(make_sample(31 / kRate, h.back().X_BE, MotionMode::kFree));
   InsertRequest ins;
   ins.peg = "peg.tip";
   ins.hole = "block.hole1";
-  ins.axis_W = -Vector3::UnitZ();
+  ins.axis_B = -Vector3::UnitZ();
   ins.depth_m = 0.03;
   ins.clearance_m = 0.0001;
   h.back().insert = ins;

@@ -28,27 +28,25 @@ inline double min_jerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u
 
 inline Matrix3 rot_x(double a) { return Eigen::AngleAxisd(a, Vector3::UnitX()).toRotationMatrix(); }
 
-inline world::Contact vertex_face(const Vector3& p_W) {
-  world::Contact c;
+inline Contact vertex_face(const Vector3& p_B) {
+  Contact c;
   c.f1 = {1, world::FeatureType::vertex, 0, world::Convexity::convex};
   c.f2 = {0, world::FeatureType::face, 4, world::Convexity::convex};
   c.type = world::ContactType::vertex_face;
-  c.p_W = c.c1_W = p_W;
-  c.c2_W = Vector3(0.3, 0.1, 0.0);
-  c.n_W = Vector3::UnitZ();
-  c.e_W = Vector3::Zero();
+  c.p_B = p_B;
+  c.n_B = Vector3::UnitZ();
+  c.e_B = Vector3::Zero();
   return c;
 }
 
-inline world::Contact edge_face(const Vector3& mid_W, const Vector3& e_W) {
-  world::Contact c;
+inline Contact edge_face(const Vector3& mid_B, const Vector3& e_B) {
+  Contact c;
   c.f1 = {1, world::FeatureType::edge, 0, world::Convexity::convex};
   c.f2 = {0, world::FeatureType::face, 4, world::Convexity::convex};
   c.type = world::ContactType::edge_face;
-  c.p_W = c.c1_W = mid_W;
-  c.c2_W = Vector3(0.3, 0.1, 0.0);
-  c.n_W = Vector3::UnitZ();
-  c.e_W = e_W;
+  c.p_B = mid_B;
+  c.n_B = Vector3::UnitZ();
+  c.e_B = e_B;
   return c;
 }
 
@@ -66,10 +64,10 @@ inline ScriptedTask slide_and_pivot_history(unsigned seed = 7, double rate_hz = 
   const double dt = 1.0 / rate_hz;
   double t = 0.0;
   auto pose = [](const Matrix3& R, const Vector3& p) { return geometry::make_pose(R, p); };
-  auto add = [&](const Pose& X, MotionMode mode, std::vector<world::Contact> contacts) {
+  auto add = [&](const Pose& X, MotionMode mode, std::vector<Contact> contacts) {
     Sample s;
     s.t_s = t;
-    s.X_WE = X;
+    s.X_BE = X;
     s.mode = mode;
     s.contacts = std::move(contacts);
     task.samples.push_back(std::move(s));
@@ -97,7 +95,7 @@ inline ScriptedTask slide_and_pivot_history(unsigned seed = 7, double rate_hz = 
     }
     // The contact appears at the last step; the mode controller enters freeze (§6.3.5).
     add(pose(R, V + R * p_VE_flat), last ? MotionMode::kFreeze : MotionMode::kFree,
-        last ? std::vector<world::Contact>{vertex_face(V)} : std::vector<world::Contact>{});
+        last ? std::vector<Contact>{vertex_face(V)} : std::vector<Contact>{});
   }
   // 2. Freeze for 0.5 s.
   for (int i = 0; i < steps(0.5); ++i)
@@ -119,8 +117,8 @@ inline ScriptedTask slide_and_pivot_history(unsigned seed = 7, double rate_hz = 
     const Matrix3 R = rot_x(-phi) * R_tilt;
     const bool last = i == n_pivot;
     add(pose(R, V_pivot + R * p_VE_flat), last ? MotionMode::kFreeze : MotionMode::kPivot,
-        last ? std::vector<world::Contact>{edge_face(V_pivot + Vector3(0, l / 2, 0), Vector3::UnitY())}
-             : std::vector<world::Contact>{vertex_face(V_pivot)});
+        last ? std::vector<Contact>{edge_face(V_pivot + Vector3(0, l / 2, 0), Vector3::UnitY())}
+             : std::vector<Contact>{vertex_face(V_pivot)});
   }
   const Matrix3 R_flat = rot_x(-theta) * R_tilt;
   for (int i = 0; i < steps(0.5); ++i)

@@ -16,10 +16,12 @@ using world::FeatureType;
 
 // Frames are built from unit vectors by cross products: 1e-12 covers double rounding.
 constexpr double kTol = 1e-12;
+// The robot base's axes are W's (the contacts below are in B = W's axes).
+const Matrix3 kR_BW = Matrix3::Identity();
 
 void expect_right_handed_orthonormal(const TaskFrame& f) {
-  EXPECT_NEAR((f.R_WT.transpose() * f.R_WT - Matrix3::Identity()).norm(), 0.0, kTol);
-  EXPECT_NEAR(f.R_WT.determinant(), 1.0, kTol);
+  EXPECT_NEAR((f.R_BT.transpose() * f.R_BT - Matrix3::Identity()).norm(), 0.0, kTol);
+  EXPECT_NEAR(f.R_BT.determinant(), 1.0, kTol);
   EXPECT_NEAR((f.n_y().cross(f.n_z()) - f.n_x()).norm(), 0.0, kTol);  // n_x = n_y x n_z
 }
 
@@ -32,8 +34,8 @@ TEST(TaskFrame, EdgeContactHasOriginAtTheCentroidZAlongTheNormalAndYAlongTheEdge
     const Vector3 p(n01(rng), n01(rng), n01(rng));
     const auto c = make_contact(FeatureType::edge, 1, FeatureType::face, 0, ContactType::edge_face,
                                 p, n, e);
-    const TaskFrame f = contact_task_frame(c);
-    EXPECT_NEAR((f.p_WoTo_W - p).norm(), 0.0, kTol);
+    const TaskFrame f = contact_task_frame(c, kR_BW);
+    EXPECT_NEAR((f.p_BoTo_B - p).norm(), 0.0, kTol);
     EXPECT_NEAR((f.n_z() - n).norm(), 0.0, kTol);
     EXPECT_NEAR((f.n_y() - e).norm(), 0.0, 1e-9);
     expect_right_handed_orthonormal(f);
@@ -45,7 +47,7 @@ TEST(TaskFrame, EdgeNotQuiteInTheContactPlaneIsProjectedOntoIt) {
   const Vector3 e(std::cos(0.01), 0.0, std::sin(0.01));
   const auto c = make_contact(FeatureType::edge, 1, FeatureType::face, 0, ContactType::edge_face,
                               Vector3::Zero(), Vector3::UnitZ(), e);
-  const TaskFrame f = contact_task_frame(c);
+  const TaskFrame f = contact_task_frame(c, kR_BW);
   EXPECT_NEAR((f.n_y() - Vector3::UnitX()).norm(), 0.0, kTol);
   EXPECT_NEAR((f.n_x() - (-Vector3::UnitY())).norm(), 0.0, kTol);  // x = y cross z
   expect_right_handed_orthonormal(f);
@@ -55,31 +57,31 @@ TEST(TaskFrame, ContactWithoutEdgeTakesWorldYInThePlaneOrTheHint) {
   const Vector3 n = Vector3(0.0, -0.3, 1.0).normalized();  // a tilted face
   const auto c = make_contact(FeatureType::vertex, 0, FeatureType::face, 0,
                               ContactType::vertex_face, Vector3(1, 2, 3), n);
-  const TaskFrame f = contact_task_frame(c);
+  const TaskFrame f = contact_task_frame(c, kR_BW);
   const Vector3 y_expected = (Vector3::UnitY() - n.y() * n).normalized();
   EXPECT_NEAR((f.n_y() - y_expected).norm(), 0.0, kTol);
   expect_right_handed_orthonormal(f);
   // A hint (e.g. the edge a pivot brings down) wins over the default.
-  const TaskFrame h = contact_task_frame(c, Vector3(1.0, 0.0, 0.0));
+  const TaskFrame h = contact_task_frame(c, kR_BW, Vector3(1.0, 0.0, 0.0));
   EXPECT_NEAR(h.n_y().dot(n), 0.0, kTol);
   EXPECT_GT(h.n_y().x(), 0.99);
   expect_right_handed_orthonormal(h);
   // A wall facing -y (W's y is its normal): the in-plane direction is W's z.
   const auto wall = make_contact(FeatureType::vertex, 0, FeatureType::face, 0,
                                  ContactType::vertex_face, Vector3::Zero(), -Vector3::UnitY());
-  EXPECT_NEAR((contact_task_frame(wall).n_y() - Vector3::UnitZ()).norm(), 0.0, kTol);
+  EXPECT_NEAR((contact_task_frame(wall, kR_BW).n_y() - Vector3::UnitZ()).norm(), 0.0, kTol);
 }
 
 TEST(TaskFrame, MissingNormalIsRejectedNamingTheContact) {
   auto c = make_contact(FeatureType::vertex, 0, FeatureType::face, 0, ContactType::vertex_face,
                         Vector3::Zero(), Vector3::Zero());
   try {
-    contact_task_frame(c);
+    contact_task_frame(c, kR_BW);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("vertex/face"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(task_frame({}, false), std::invalid_argument);
+  EXPECT_THROW(task_frame({}, false, kR_BW), std::invalid_argument);
 }
 
 TEST(TaskFrame, SeveralContactsUseTheHighestOrderOneAndTheCreaseAsY) {
@@ -90,15 +92,15 @@ TEST(TaskFrame, SeveralContactsUseTheHighestOrderOneAndTheCreaseAsY) {
                                  Vector3::Zero(), 3);
   const auto table = make_contact(FeatureType::face, 2, FeatureType::face, 0,
                                   ContactType::face_face, Vector3(0.4, 0, 0), Vector3::UnitZ());
-  const std::vector<world::Contact> both{wall, table};
-  EXPECT_EQ(primary_contact(both, false), 1);
-  const TaskFrame f = task_frame(both, false);
-  EXPECT_NEAR((f.p_WoTo_W - table.p_W).norm(), 0.0, kTol);
+  const std::vector<Contact> both{wall, table};
+  EXPECT_EQ(primary_contact(both, false, kR_BW), 1);
+  const TaskFrame f = task_frame(both, false, kR_BW);
+  EXPECT_NEAR((f.p_BoTo_B - table.p_B).norm(), 0.0, kTol);
   EXPECT_NEAR((f.n_z() - Vector3::UnitZ()).norm(), 0.0, kTol);
   EXPECT_NEAR((f.n_y() - Vector3::UnitY()).norm(), 0.0, kTol);
   EXPECT_NEAR((f.n_x() - Vector3::UnitX()).norm(), 0.0, kTol);
   // In pivot mode the pivot point (lowest order, §6.3.9) is primary.
-  EXPECT_EQ(primary_contact(both, true), 0);
+  EXPECT_EQ(primary_contact(both, true, kR_BW), 0);
   // The selection keeps both contacts while sliding: x and z force controlled, pushing into the
   // wall (+x) and the table (-z).
   const Compliance c = compliance(both, 1, f, false);
@@ -113,8 +115,8 @@ TEST(TaskFrame, TiesGoToThePreviousPrimaryThenToTheSupportingSurface) {
                                  ContactType::face_face, Vector3::Zero(), -Vector3::UnitX());
   const auto table = make_contact(FeatureType::face, 2, FeatureType::face, 0,
                                   ContactType::face_face, Vector3::Zero(), Vector3::UnitZ());
-  EXPECT_EQ(primary_contact({wall, table}, false), 1);
-  EXPECT_EQ(primary_contact({wall, table}, false, key_of(wall)), 0);
+  EXPECT_EQ(primary_contact({wall, table}, false, kR_BW), 1);
+  EXPECT_EQ(primary_contact({wall, table}, false, kR_BW, key_of(wall)), 0);
 }
 
 TEST(TaskFrame, SelectionFollowsTheContactClassOfSection83) {
