@@ -38,20 +38,21 @@
 //
 // Frames: every Sample quantity and every number sent is in the robot base B, the language's KB
 // (contact.h, sample.h); R_BW (the world's axes in B) orients the rules that prefer a world
-// direction (gravity).
+// direction (gravity). What the remote knows is the language's own state (lang::ValidatorState,
+// detail/remote_state.h), advanced by every command the generator emits.
 //
 // A plain step object: no clocks, threads or printing. Numbers are rounded to configurable
 // decimals (the stream is symbolic; the remote cannot use more than the model's accuracy); the
 // generator tracks the nominal pose the commands produce so rounding does not accumulate.
 
 #include "common/lang/ast.h"
-#include "common/lang/validator.h"
+#include "operator_station/cmdgen/detail/motion_rules.h"
+#include "operator_station/cmdgen/detail/remote_state.h"
 #include "operator_station/cmdgen/sample.h"
 #include "operator_station/cmdgen/task_frame.h"
 #include "operator_station/trajectory/trajectory_filter.h"
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -139,58 +140,34 @@ class CommandGenerator {
 
   const GeneratorConfig& config() const { return config_; }
   /// The pose of E in B the commands generated so far take the wrist to (nominally).
-  const Pose& nominal_X_BE() const { return m_.nominal_X_BE; }
+  const Pose& nominal_X_BE() const { return remote_.nominal_X_BE; }
+  /// What the remote knows from the commands generated so far, in the language's terms.
+  const lang::ValidatorState& remote_language_state() const { return remote_.language(); }
 
  private:
-  enum class Transition : std::uint8_t { kNone, kInto, kSlideOff };
-  struct Frame {
-    std::string name;
-    TaskFrame frame;     ///< as the remote builds it (rounded numbers, orthonormalised)
-    Matrix3 axes_sent;   ///< the rounded axes as sent (columns x, y, z)
-  };
-  /// What the streams so far have told the remote (mirrors lang::ValidatorState where needed).
-  struct Mirror {
-    std::vector<std::pair<Vector3, std::string>> vector_labels;
-    std::vector<Frame> frames;
-    std::string current_frame = "KB";
-    bool mode_known = false;
-    std::array<bool, 6> selection{};
-    std::array<lang::Scalar, 6> preload{};
-    bool tolerance_stated = false;
-    lang::ContactState contact = lang::ContactState::kNone;
-    std::string contact_type;
-    Pose nominal_X_BE = Pose::Identity();
-  };
+  using Transition = detail::Transition;
 
   void open(std::vector<Sample> samples);
   std::optional<GeneratedStream> close(StreamEnd end, Transition transition,
                                        const Sample* event_sample);
+  /// step() for a sample whose contacts differ from the open stream's: a contact added or slid
+  /// off ends the stream with `s`, a departure opens the next one with it (§1 table).
+  void step_contacts_changed(const Sample& s, const std::vector<ContactKey>& keys,
+                             std::vector<GeneratedStream>& out);
   void generate_motion(std::vector<lang::Command>& out, Transition transition);
-  /// Makes `frame` the remote's task frame (reusing labels and frames already sent); with
-  /// !origin_matters the current frame is kept when its axes agree. Returns the frame as sent.
-  TaskFrame ensure_frame(std::vector<lang::Command>& out, const TaskFrame& frame,
-                         bool origin_matters = true);
-  void ensure_wrist_frame(std::vector<lang::Command>& out);
-  void ensure_mode(std::vector<lang::Command>& out, const std::array<bool, 6>& force,
-                   const std::array<lang::Scalar, 6>& preload);
-  void ensure_contact(std::vector<lang::Command>& out, const std::string& f1,
-                      const std::string& f2);
-  void ensure_tolerance(std::vector<lang::Command>& out);
-  std::string intern_vector(std::vector<lang::Command>& out, const Vector3& v);
+  void append_event(GeneratedStream& g, const Sample& event);
   void check_sample(const Sample& s) const;
 
   GeneratorConfig config_;
+  detail::Quanta quanta_;
   Matrix3 R_BW_ = Matrix3::Identity();
-  double inv_len_ = 1e5, inv_ang_ = 1e5, inv_time_ = 1e3, inv_axis_ = 1e6;
   std::vector<Sample> buffer_;  // samples of the open stream; [0] may be shared
   std::size_t state_index_ = 0; // the sample whose contacts and mode define the open stream
   std::vector<ContactKey> open_keys_;
   MotionMode open_mode_ = MotionMode::kFree;
   bool has_nominal_ = false;
   std::optional<ContactKey> last_primary_;  // primary of the last contact stream
-  Mirror m_;
-  int next_vector_label_ = 1;
-  int next_frame_label_ = 1;
+  detail::RemoteState remote_;
 };
 
 /// The generated streams as one program, numbered as the supervisor numbers them: ids from

@@ -669,6 +669,52 @@ TEST(ScriptedTask, EveryGeneratedStreamOfTheSlideAndPivotTaskIsValid) {
   }
 }
 
+TEST(RemoteState, WhatTheGeneratorBelievesTheRemoteKnowsIsTheLanguagesStateOfWhatItSent) {
+  // The generator keeps no rules of its own about labels, frames, mode, preload, tolerances or
+  // contact: after any history its view is the validator's state over the emitted program. The
+  // history starts with a slide that moves less than the 1e-5 m resolution, whose frame and mode
+  // are composed and then dropped (nothing is sent), then runs the scripted task.
+  std::vector<Sample> h;
+  const Contact vertex = make_contact(FeatureType::vertex, 0, FeatureType::face, 0,
+                                      ContactType::vertex_face, Vector3(0.7, 0.1, 0.0),
+                                      Vector3::UnitZ());
+  for (int i = 0; i < 10; ++i)
+    h.push_back(make_sample(i / kRate, geometry::make_pose(Matrix3::Identity(), Vector3(0.7 + 1e-7 * i, 0.1, 0.1)),
+                            MotionMode::kSlide, {vertex}));
+  for (Sample s : testing::slide_and_pivot_history(42).samples) {
+    s.t_s += 1.0;
+    h.push_back(s);
+  }
+  CommandGenerator gen;
+  std::vector<GeneratedStream> streams;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    for (auto& g : gen.step(h[i])) streams.push_back(std::move(g));
+    if (i == 10) {
+      EXPECT_TRUE(streams.empty());  // the sub-resolution slide closed and sent nothing
+    }
+  }
+  if (auto g = gen.flush()) streams.push_back(std::move(*g));
+  lang::Validator v;
+  std::vector<lang::Diagnostic> diagnostics;
+  for (const auto& stream : to_program(streams).streams)
+    for (const auto& cmd : stream.commands) v.check(cmd, diagnostics);
+  EXPECT_TRUE(diagnostics.empty());
+  const lang::ValidatorState& mine = gen.remote_language_state();
+  const lang::ValidatorState& language = v.state();
+  EXPECT_EQ(mine.labels, language.labels);
+  EXPECT_EQ(mine.task_frame, language.task_frame);
+  EXPECT_EQ(mine.selection, language.selection);
+  EXPECT_EQ(mine.mode_assigned, language.mode_assigned);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(mine.preload.value[i].coef, language.preload.value[i].coef);
+  EXPECT_EQ(mine.has_tolerances, language.has_tolerances);
+  EXPECT_EQ(mine.contact, language.contact);
+  EXPECT_EQ(mine.contact_type, language.contact_type);
+  EXPECT_GT(mine.labels.size(), 2u);  // frames were sent
+  // The dropped stream's labels were never sent, and their names are not reused.
+  EXPECT_EQ(language.labels.count("tf1"), 0u);
+  EXPECT_EQ(language.labels.count("tf2"), 1u);
+}
+
 TEST(Config, InvalidValuesAreRejectedWithTheirName) {
   GeneratorConfig c;
   c.max_stream_s = 0;
