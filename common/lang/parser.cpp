@@ -215,129 +215,31 @@ class Parser {
       : t_(std::move(tokens)), diags_(diags), file_(file) {}
 
   Program program() {
-    Program prog;
-    prog.file = file_;
-    Stream implicit;
-    implicit.implicit = true;
-    bool implicit_used = false;
-    SourcePos first_loose{};
-    int open = -1;  // index of the open explicit stream in prog.streams
-    std::vector<std::string> comments;
-    // Where the last command lives, for attaching a same-line comment.
-    int last_stream = -2;  // -1: implicit
-    std::size_t last_index = 0;
-    int last_line = -1;
-    int last_comment_line = -1;
-    // The pending comments for an item starting at `line`; a blank line between a comment block
-    // and what follows it is kept as the entry kBlankLine.
-    const auto take_comments = [&](int line) {
-      if (!comments.empty() && line > last_comment_line + 1) comments.push_back(kBlankLine);
-      std::vector<std::string> out = std::move(comments);
-      comments.clear();
-      return out;
-    };
-
+    Building b;
+    b.prog.file = file_;
+    b.implicit.implicit = true;
     while (!at(Tok::kEnd) && !stopped_) {
       const Token& tok = peek();
       if (tok.kind == Tok::kComment) {
-        if (tok.pos.line == last_line && last_stream != -2) {
-          Command& c = last_stream == -1 ? implicit.commands[last_index]
-                                         : prog.streams[last_stream].commands[last_index];
-          c.trailing_comment = tok.text;
-          c.has_trailing_comment = true;
-        } else {
-          if (!comments.empty() && tok.pos.line > last_comment_line + 1)
-            comments.push_back(kBlankLine);
-          comments.push_back(tok.text);
-          last_comment_line = tok.pos.line;
-        }
+        comment(b, tok);
         next();
-        continue;
-      }
-      if (tok.kind == Tok::kIdent && tok.text == "Stream") {
-        const Token start = tok;
+      } else if (tok.kind == Tok::kIdent && tok.text == "Stream") {
+        open_stream(b);
+      } else if (tok.kind == Tok::kRBrace) {
+        close_stream(b, tok);
         next();
-        Stream s;
-        s.pos = start.pos;
-        if (open >= 0) {
-          error(start.pos, "Stream blocks do not nest: Stream " +
-                               std::to_string(prog.streams[open].id) + " opened at " +
-                               where(prog.streams[open].pos) + " is not closed with '}'");
-          open = -1;
-        }
-        if (!stream_header(s)) {
-          recover();
-          continue;
-        }
-        s.comments_before = take_comments(start.pos.line);
-        prog.streams.push_back(std::move(s));
-        open = static_cast<int>(prog.streams.size()) - 1;
-        continue;
-      }
-      if (tok.kind == Tok::kRBrace) {
-        if (open < 0) {
-          error(tok.pos, "'}' without an open Stream block");
-        } else {
-          auto& s = prog.streams[open];
-          s.end_pos = tok.pos;
-          s.comments_at_end = take_comments(tok.pos.line);
-          open = -1;
-        }
-        next();
-        continue;
-      }
-      if (tok.kind == Tok::kIdent) {
-        Command c;
-        if (!command(c)) {
-          recover();
-          continue;
-        }
-        c.comments_before = take_comments(c.pos.line);
-        for (auto& inner : inner_comments_) c.comments_before.push_back(std::move(inner));
-        inner_comments_.clear();
-        last_line = prev().pos.line;
-        if (open >= 0) {
-          auto& s = prog.streams[open];
-          s.commands.push_back(std::move(c));
-          last_stream = open;
-          last_index = s.commands.size() - 1;
-        } else {
-          if (!implicit_used) first_loose = c.pos;
-          implicit_used = true;
-          implicit.commands.push_back(std::move(c));
-          last_stream = -1;
-          last_index = implicit.commands.size() - 1;
-        }
-        continue;
-      }
-      if (tok.kind != Tok::kBad) {
-        error(tok.pos, "expected a command such as 'Slide (<0, 0.05, 0>)', got '" + tok.text +
-                           "'");
-      }
-      next();
-      recover();
-    }
-    if (open >= 0) {
-      auto& s = prog.streams[open];
-      error(s.pos, "Stream " + std::to_string(s.id) + " is not closed with '}'");
-      s.comments_at_end = std::move(comments);
-      comments.clear();
-    }
-    if (implicit_used) {
-      if (!prog.streams.empty()) {
-        error(first_loose, "command outside a Stream block: once a program uses Stream blocks, "
-                           "every command must be inside one");
+      } else if (tok.kind == Tok::kIdent) {
+        add_command(b);
       } else {
-        prog.streams.push_back(std::move(implicit));
+        if (tok.kind != Tok::kBad) {
+          error(tok.pos, "expected a command such as 'Slide (<0, 0.05, 0>)', got '" + tok.text +
+                             "'");
+        }
+        next();
+        recover();
       }
     }
-    prog.trailing_comments = std::move(comments);
-    for (auto& s : prog.streams) {
-      for (std::size_t i = 0; i < s.commands.size(); ++i) {
-        s.commands[i].seq = s.first_seq + i;  // unsigned wrap is checked by the validator
-      }
-    }
-    return prog;
+    return finish(std::move(b));
   }
 
   bool single_command(Command& c) {
@@ -355,6 +257,124 @@ class Parser {
   }
 
  private:
+  // The program being built by program(), and where its last command is (for a comment on
+  // the same line).
+  struct Building {
+    Program prog;
+    Stream implicit;
+    bool implicit_used = false;
+    SourcePos first_loose{};
+    int open = -1;  // index of the open explicit stream in prog.streams
+    std::vector<std::string> comments;
+    int last_stream = -2;  // -1: implicit
+    std::size_t last_index = 0;
+    int last_line = -1;
+    int last_comment_line = -1;
+
+    // The pending comments for an item starting at `line`; a blank line between a comment block
+    // and what follows it is kept as the entry kBlankLine.
+    std::vector<std::string> take_comments(int line) {
+      if (!comments.empty() && line > last_comment_line + 1) comments.push_back(kBlankLine);
+      std::vector<std::string> out = std::move(comments);
+      comments.clear();
+      return out;
+    }
+  };
+
+  void comment(Building& b, const Token& tok) {
+    if (tok.pos.line == b.last_line && b.last_stream != -2) {
+      Command& c = b.last_stream == -1 ? b.implicit.commands[b.last_index]
+                                       : b.prog.streams[b.last_stream].commands[b.last_index];
+      c.trailing_comment = tok.text;
+      c.has_trailing_comment = true;
+    } else {
+      if (!b.comments.empty() && tok.pos.line > b.last_comment_line + 1)
+        b.comments.push_back(kBlankLine);
+      b.comments.push_back(tok.text);
+      b.last_comment_line = tok.pos.line;
+    }
+  }
+
+  void open_stream(Building& b) {
+    const Token start = peek();
+    next();
+    Stream s;
+    s.pos = start.pos;
+    if (b.open >= 0) {
+      error(start.pos, "Stream blocks do not nest: Stream " +
+                           std::to_string(b.prog.streams[b.open].id) + " opened at " +
+                           where(b.prog.streams[b.open].pos) + " is not closed with '}'");
+      b.open = -1;
+    }
+    if (!stream_header(s)) {
+      recover();
+      return;
+    }
+    s.comments_before = b.take_comments(start.pos.line);
+    b.prog.streams.push_back(std::move(s));
+    b.open = static_cast<int>(b.prog.streams.size()) - 1;
+  }
+
+  void close_stream(Building& b, const Token& tok) {
+    if (b.open < 0) {
+      error(tok.pos, "'}' without an open Stream block");
+      return;
+    }
+    auto& s = b.prog.streams[b.open];
+    s.end_pos = tok.pos;
+    s.comments_at_end = b.take_comments(tok.pos.line);
+    b.open = -1;
+  }
+
+  void add_command(Building& b) {
+    Command c;
+    if (!command(c)) {
+      recover();
+      return;
+    }
+    c.comments_before = b.take_comments(c.pos.line);
+    for (auto& inner : inner_comments_) c.comments_before.push_back(std::move(inner));
+    inner_comments_.clear();
+    b.last_line = prev().pos.line;
+    if (b.open >= 0) {
+      auto& s = b.prog.streams[b.open];
+      s.commands.push_back(std::move(c));
+      b.last_stream = b.open;
+      b.last_index = s.commands.size() - 1;
+    } else {
+      if (!b.implicit_used) b.first_loose = c.pos;
+      b.implicit_used = true;
+      b.implicit.commands.push_back(std::move(c));
+      b.last_stream = -1;
+      b.last_index = b.implicit.commands.size() - 1;
+    }
+  }
+
+  Program finish(Building b) {
+    Program& prog = b.prog;
+    if (b.open >= 0) {
+      auto& s = prog.streams[b.open];
+      error(s.pos, "Stream " + std::to_string(s.id) + " is not closed with '}'");
+      s.comments_at_end = std::move(b.comments);
+      b.comments.clear();
+    }
+    if (b.implicit_used) {
+      if (!prog.streams.empty()) {
+        error(b.first_loose, "command outside a Stream block: once a program uses Stream blocks, "
+                             "every command must be inside one");
+      } else {
+        prog.streams.push_back(std::move(b.implicit));
+      }
+    }
+    prog.trailing_comments = std::move(b.comments);
+    for (auto& s : prog.streams) {
+      for (std::size_t i = 0; i < s.commands.size(); ++i) {
+        s.commands[i].seq = s.first_seq + i;  // unsigned wrap is checked by the validator
+      }
+    }
+    return std::move(prog);
+  }
+
   const Token& peek(std::size_t ahead = 0) const {
     const std::size_t k = std::min(i_ + ahead, t_.size() - 1);
     return t_[k];
