@@ -36,72 +36,28 @@
 // the motion's start, this is the seed's Δd of Eq. 2); Pivot turns about T's origin, the contact
 // point; Slide only translates.
 //
+// Frames: every Sample quantity and every number sent is in the robot base B, the language's KB
+// (contact.h, sample.h); R_BW (the world's axes in B) orients the rules that prefer a world
+// direction (gravity). What the remote knows is the language's own state (lang::ValidatorState,
+// detail/remote_state.h), advanced by every command the generator emits.
+//
 // A plain step object: no clocks, threads or printing. Numbers are rounded to configurable
 // decimals (the stream is symbolic; the remote cannot use more than the model's accuracy); the
 // generator tracks the nominal pose the commands produce so rounding does not accumulate.
 
 #include "common/lang/ast.h"
-#include "common/lang/validator.h"
+#include "operator_station/cmdgen/detail/motion_rules.h"
+#include "operator_station/cmdgen/detail/remote_state.h"
+#include "operator_station/cmdgen/sample.h"
 #include "operator_station/cmdgen/task_frame.h"
 #include "operator_station/trajectory/trajectory_filter.h"
-#include "operator_station/world/contact.h"
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace teleprog::cmdgen {
-
-/// The elementary motion classes of seed §6.1 as the operator selected them (the station maps
-/// filter::Mode onto this: push_align -> kPivot).
-enum class MotionMode : std::uint8_t {
-  kFree,                   ///< §6.2 general motion (t, r)
-  kFreeFrozenOrientation,  ///< §6.2 (t, 0)
-  kFreeFrozenPosition,     ///< §6.2 (0, r)
-  kFreeze,                 ///< §6.3.5 no motion
-  kSlide,                  ///< §6.3.6-6.3.7
-  kPivot,                  ///< §6.3.8-6.3.9
-  kPush,                   ///< §6.4
-};
-const char* to_string(MotionMode mode);
-
-/// A gripper event of the operator at this sample (after the sample's motion).
-struct GripperEvent {
-  enum class Kind : std::uint8_t { kGrasp, kRelease };
-  Kind kind = Kind::kGrasp;
-  std::string feature1;  ///< Grasp: world-model feature label touched by finger 1 ("peg.side1")
-  std::string feature2;  ///< Grasp: feature touched by finger 2
-};
-
-/// A request for the high-level Insert procedure (§8) gathered at this sample.
-struct InsertRequest {
-  std::string peg;   ///< feature label of the held peg, e.g. "peg.tip"
-  std::string hole;  ///< feature label of the hole
-  Vector3 axis_W = -Vector3::UnitZ();  ///< insertion direction in W (normalised by the remote)
-  double depth_m = 0.0;                ///< > 0
-  double clearance_m = 0.0;            ///< > 0
-};
-
-/// Pushing state at a sample in kPush mode (filter::PushState): the pushing contact.
-struct PushContact {
-  Vector3 p_W = Vector3::Zero();    ///< pushing contact point (feature centroid), W [m]
-  Vector3 n_p_W = Vector3::UnitX(); ///< pushing contact normal, from the pushed object to MO
-};
-
-/// One world step of the station (the recorded history is a sequence of these).
-struct Sample {
-  double t_s = 0.0;                   ///< mission time [s], strictly increasing
-  Pose X_WE = Pose::Identity();       ///< achieved wrist pose after the step
-  MotionMode mode = MotionMode::kFree;
-  /// Wanted contacts after the step (world::StepResult::contacts). While pushing: the contacts
-  /// of the pushed object (it is rigidly attached to E).
-  std::vector<world::Contact> contacts;
-  std::optional<PushContact> push;      ///< required in kPush mode
-  std::optional<GripperEvent> gripper;  ///< at most one per sample
-  std::optional<InsertRequest> insert;
-};
 
 /// Why a stream was closed.
 enum class StreamEnd : std::uint8_t {
@@ -165,12 +121,14 @@ void validate(const GeneratorConfig& config);
 
 class CommandGenerator {
  public:
-  /// @throws std::invalid_argument (validate).
-  explicit CommandGenerator(GeneratorConfig config = {});
+  /// R_BW: the world's axes in the robot base B (identity when the base is not rotated in W).
+  /// @throws std::invalid_argument (validate), or for an R_BW that is not a rotation.
+  explicit CommandGenerator(GeneratorConfig config = {},
+                            const Matrix3& R_BW = Matrix3::Identity());
 
   /// Adds one sample; returns the streams it completes, in order (0, 1 or 2).
   /// @throws std::invalid_argument if t_s does not increase, the pose is not finite, a kPush
-  /// sample has no push contact, or an insert request has depth or clearance <= 0.
+  /// sample has no push contact, or an insert request has a zero axis or depth or clearance <= 0.
   std::vector<GeneratedStream> step(const Sample& sample);
   /// Closes the stream in progress (end of the history). Returns it unless it is empty.
   std::optional<GeneratedStream> flush();
@@ -181,58 +139,35 @@ class CommandGenerator {
   void reset();
 
   const GeneratorConfig& config() const { return config_; }
-  /// The pose the commands generated so far take the wrist to (nominally).
-  const Pose& nominal_X_WE() const { return m_.nominal_X_WE; }
+  /// The pose of E in B the commands generated so far take the wrist to (nominally).
+  const Pose& nominal_X_BE() const { return remote_.nominal_X_BE; }
+  /// What the remote knows from the commands generated so far, in the language's terms.
+  const lang::ValidatorState& remote_language_state() const { return remote_.language(); }
 
  private:
-  enum class Transition : std::uint8_t { kNone, kInto, kSlideOff };
-  struct Frame {
-    std::string name;
-    TaskFrame frame;     ///< as the remote builds it (rounded numbers, orthonormalised)
-    Matrix3 axes_sent;   ///< the rounded axes as sent (columns x, y, z)
-  };
-  /// What the streams so far have told the remote (mirrors lang::ValidatorState where needed).
-  struct Mirror {
-    std::vector<std::pair<Vector3, std::string>> vector_labels;
-    std::vector<Frame> frames;
-    std::string current_frame = "KB";
-    bool mode_known = false;
-    std::array<bool, 6> selection{};
-    std::array<lang::Scalar, 6> preload{};
-    bool tolerance_stated = false;
-    lang::ContactState contact = lang::ContactState::kNone;
-    std::string contact_type;
-    Pose nominal_X_WE = Pose::Identity();
-  };
+  using Transition = detail::Transition;
 
   void open(std::vector<Sample> samples);
   std::optional<GeneratedStream> close(StreamEnd end, Transition transition,
                                        const Sample* event_sample);
+  /// step() for a sample whose contacts differ from the open stream's: a contact added or slid
+  /// off ends the stream with `s`, a departure opens the next one with it (§1 table).
+  void step_contacts_changed(const Sample& s, const std::vector<ContactKey>& keys,
+                             std::vector<GeneratedStream>& out);
   void generate_motion(std::vector<lang::Command>& out, Transition transition);
-  /// Makes `frame` the remote's task frame (reusing labels and frames already sent); with
-  /// !origin_matters the current frame is kept when its axes agree. Returns the frame as sent.
-  TaskFrame ensure_frame(std::vector<lang::Command>& out, const TaskFrame& frame,
-                         bool origin_matters = true);
-  void ensure_wrist_frame(std::vector<lang::Command>& out);
-  void ensure_mode(std::vector<lang::Command>& out, const std::array<bool, 6>& force,
-                   const std::array<lang::Scalar, 6>& preload);
-  void ensure_contact(std::vector<lang::Command>& out, const std::string& f1,
-                      const std::string& f2);
-  void ensure_tolerance(std::vector<lang::Command>& out);
-  std::string intern_vector(std::vector<lang::Command>& out, const Vector3& v);
+  void append_event(GeneratedStream& g, const Sample& event);
   void check_sample(const Sample& s) const;
 
   GeneratorConfig config_;
-  double inv_len_ = 1e5, inv_ang_ = 1e5, inv_time_ = 1e3, inv_axis_ = 1e6;
+  detail::Quanta quanta_;
+  Matrix3 R_BW_ = Matrix3::Identity();
   std::vector<Sample> buffer_;  // samples of the open stream; [0] may be shared
   std::size_t state_index_ = 0; // the sample whose contacts and mode define the open stream
   std::vector<ContactKey> open_keys_;
   MotionMode open_mode_ = MotionMode::kFree;
   bool has_nominal_ = false;
   std::optional<ContactKey> last_primary_;  // primary of the last contact stream
-  Mirror m_;
-  int next_vector_label_ = 1;
-  int next_frame_label_ = 1;
+  detail::RemoteState remote_;
 };
 
 /// The generated streams as one program, numbered as the supervisor numbers them: ids from

@@ -32,22 +32,6 @@ cmdgen::MotionMode motion_mode(filter::Mode m) {
   return cmdgen::MotionMode::kFree;
 }
 
-/// A contact in W re-expressed in B (points moved, directions rotated).
-world::Contact to_base(const world::Contact& c, const Pose& X_BW) {
-  world::Contact b = c;
-  const auto R = X_BW.linear();
-  b.p_W = X_BW * c.p_W;
-  b.c1_W = X_BW * c.c1_W;
-  b.c2_W = X_BW * c.c2_W;
-  b.pivot_W = X_BW * c.pivot_W;
-  b.n_W = R * c.n_W;
-  b.e_W = R * c.e_W;
-  for (int i = 0; i < c.patch_W.size; ++i) {
-    b.patch_W.corners[static_cast<std::size_t>(i)] = X_BW * c.patch_W.corners[static_cast<std::size_t>(i)];
-  }
-  return b;
-}
-
 void check_config(const SessionConfig& c) {
   if (c.max_recoveries < 0) {
     throw std::invalid_argument("SessionConfig.max_recoveries: must be >= 0, got " + std::to_string(c.max_recoveries));
@@ -97,7 +81,7 @@ StationSession::StationSession(SessionModel model, SessionConfig config)
     : config_((check_config(config), std::move(config))),
       model_(std::move(model)),
       site_(model_.scene, model_.robot, model_.q0, config_.site, model_.X_WE0),
-      gen_(config_.generator),
+      gen_(config_.generator, model_.robot.X_WB.linear().transpose()),
       supervisor_(config_.supervisor) {
   refresh();
 }
@@ -272,10 +256,10 @@ void StationSession::generate(const SessionInput& in, const VirtualSite::CycleRe
   const Pose X_BW = model_.robot.X_WB.inverse();
   cmdgen::Sample s;
   s.t_s = t_loop_s_;
-  s.X_WE = X_BW * world.X_WE();
+  s.X_BE = X_BW * world.X_WE();
   s.mode = motion_mode(cycle.step.mode);
   s.contacts.reserve(w.contacts.size());
-  for (const auto& c : w.contacts) s.contacts.push_back(to_base(c, X_BW));
+  for (const auto& c : w.contacts) s.contacts.push_back(cmdgen::contact_in_base(c, X_BW));
   if (s.mode == cmdgen::MotionMode::kPush) {
     const filter::PushState& push = site_.push();
     const Vector3 p_W = world.X_WE() * push.p_EoC_E;  // the pushing contact, riding with E
@@ -292,7 +276,7 @@ void StationSession::generate(const SessionInput& in, const VirtualSite::CycleRe
       r.peg = lang::feature_label(world.held(), lang::Feature::kPegTip);
       r.hole = e.insert.hole;
       // Default: along the fingers, E's z axis (the flange faces the hole).
-      r.axis_W = X_BW.linear() * e.insert.axis_W.value_or(world.X_WE().linear().col(2));
+      r.axis_B = X_BW.linear() * e.insert.axis_W.value_or(world.X_WE().linear().col(2));
       r.depth_m = e.insert.depth_m;
       r.clearance_m = std::max(e.insert.clearance_m, 1e-5);  // the generator needs > 0
       s.insert = r;
