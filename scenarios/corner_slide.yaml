@@ -1,4 +1,4 @@
-# Slide a block into a corner and along it (live session, two-contact slide: seed §6.3.2
+# Slide a block into a corner and along it (live session, two-contact slide: seed §6.3.7
 # Procedure 1 at the station, hybrid force/position control at the remote). The operator grasps
 # a 5 cm block, sets it down on the table (guarded approach), slides it along the table into the
 # wall (a guarded slide into a new contact, §8.4.1), then slides it 5 cm along the corner that

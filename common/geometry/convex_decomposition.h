@@ -1,6 +1,7 @@
 #pragma once
-// Exact convex decomposition of a closed polyhedral mesh (seed §5.3: "concave objects as convex
-// decompositions"), for meshes given without their `pieces:`. Shared by the station's scene
+// Exact convex decomposition of a closed polyhedral mesh, for meshes given without their
+// `pieces:` (seed §5.3's distance works on convex vertex sets, so a concave object needs its
+// convex pieces). Shared by the station's scene
 // loader (operator_station/world) and the workcell's (common/scenario), which both need convex
 // pieces: FCL's GJK and Bullet's convex hulls.
 //

@@ -117,7 +117,7 @@ TaskFrame pushing_frame(const Vector3& p_pushing_B, const Vector3& n_p_B, const 
   if (!(y.norm() > 1e-6) || !y.allFinite()) {
     std::ostringstream os;
     os << "pushing_frame: pushing normal " << n_p_B.transpose() << " and sliding normal "
-       << n_s_B.transpose() << " are parallel (Eq. 26 needs an angle alpha > 0)";
+       << n_s_B.transpose() << " are parallel (Eq. 26 needs non-parallel normals; Eq. 27 the angle alpha > 0)";
     throw std::invalid_argument(os.str());
   }
   TaskFrame f;

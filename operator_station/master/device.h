@@ -1,5 +1,5 @@
 #pragma once
-// The master manipulator as a kinematic device (seed §4.4 "reindexing", §10.2): a workspace around
+// The master manipulator as a kinematic device (seed §4.3 "reindexing", §10.2): a workspace around
 // a home pose, a singularity measure, position-mode servoing (backdriving) and the three
 // reindexing schemes:
 //  - manual: a clutch decouples the display while the operator repositions the master;

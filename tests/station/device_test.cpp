@@ -1,4 +1,4 @@
-// §4.4 / §10.2 master device model and the three reindexing schemes.
+// §4.3 / §10.2 master device model and the three reindexing schemes.
 #include "operator_station/master/device.h"
 
 #include <gtest/gtest.h>

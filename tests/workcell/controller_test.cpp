@@ -119,7 +119,7 @@ TEST(HybridController, ForceControlledSlideKeepsTheNormalForceWithinTwentyPercen
 }
 
 TEST(HybridController, PlaneSlideTakesMomentsAboutTheTravellingContactPointAndKeepsTheBlockFlat) {
-  // A face/face slide of a held block on the table (§8.2): z and the tilts rx, ry
+  // A face/face slide of a held block on the table (§8.3): z and the tilts rx, ry
   // force-controlled at zero torque, the task frame at the contact point when the slide starts.
   // The moments must be taken about the point that travels with the hand: about the fixed start
   // point the normal force has a lever that grows with the slide, and zero-torque control tilts
@@ -334,7 +334,7 @@ TEST(HybridController, PositionGuardActsOnForceControlledAxes) {
   p.selection = control::Selection::from_string("PPFPPP");
   p.preload_T << 0, 0, -10, 0, 0, 0;
   p.displacement_T << 0.05, 0, 0, 0, 0, 0;
-  p.guards.position << 0, 0, 0.005, 0, 0, 0;  // falling off an edge along z (§8.4.1)
+  p.guards.position << 0, 0, 0.005, 0, 0, 0;  // falling off an edge along z (a position guard; §8.4.1 uses an acceleration guard)
   ASSERT_EQ(b.ctl->start(p, b.in), "");
   b.force_W(Vector3(0, 0, 0));  // no support: force control drives z down at its speed limit
   b.steps(400);
