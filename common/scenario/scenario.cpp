@@ -178,6 +178,7 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
     node["type"].fail("unknown shape type '" + type + "' (expected box, convex or mesh)");
   }
   if (node.has("pose")) shape.X_OS = parse_pose(node["pose"]);
+  shape.node = node;
   return shape;
 }
 
@@ -200,11 +201,12 @@ std::vector<Shape> decompose(const Shape& shape, const config::Node& node) {
   return pieces;
 }
 
-Object parse_object(const config::Node& o, const std::string& base_dir) {
+Object parse_object(const config::Node& o, const std::string& base_dir, bool decompose_concave) {
   o.check_keys({"name", "shape", "pieces", "pose", "fixed", "movable", "pushable", "friction",
                 "mass_kg"});
   Object obj;
   obj.line = o.line();
+  obj.node = o;
   obj.name = o.required<std::string>("name");
   if (obj.name.empty()) o["name"].fail("empty object name");
   obj.X_WO = o.has("pose") ? parse_pose(o["pose"]) : geometry::Pose::Identity();
@@ -219,7 +221,8 @@ Object parse_object(const config::Node& o, const std::string& base_dir) {
       if (!piece.convex) pieces.at(k).fail("a piece of a convex decomposition must be convex");
       obj.pieces.push_back(std::move(piece));
     }
-  } else if (!obj.shape.convex) {
+    obj.pieces_given = true;
+  } else if (!obj.shape.convex && decompose_concave) {
     obj.pieces = decompose(obj.shape, o["shape"]);
   }
   obj.fixed = o.optional<bool>("fixed", true);
@@ -453,6 +456,22 @@ RobotSection parse_robot_section(const config::Node& robot, const std::string& b
   return s;
 }
 
+SceneSection parse_scene(const config::Node& scene, const std::string& base_dir, bool decompose) {
+  scene.check_keys({"objects", "wanted", "unwanted"});
+  SceneSection out;
+  const config::Node objects = scene["objects"];
+  if (!objects.is_sequence()) objects.fail("expected a list of objects");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Object obj = parse_object(objects.at(i), base_dir, decompose);
+    if (!names.insert(obj.name).second) objects.at(i)["name"].fail("duplicate object name '" + obj.name + "'");
+    out.objects.push_back(std::move(obj));
+  }
+  out.wanted = parse_pairs(scene, "wanted");
+  out.unwanted = parse_pairs(scene, "unwanted");
+  return out;
+}
+
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir) {
   root.check_keys({"name", "description", "robot", "scene", "truth", "workcell", "task", "plan",
                    "program", "station", "success"});
@@ -465,20 +484,12 @@ Scenario scenario_from_node(const config::Node& root, const std::string& base_di
   } else {
     s.robot_file = config::resolve_path(base_dir, (robot.is_map() ? robot["file"] : robot).as<std::string>());
   }
-  const config::Node scene = root["scene"];
-  scene.check_keys({"objects", "wanted", "unwanted"});
-  const config::Node objects = scene["objects"];
-  if (!objects.is_sequence()) objects.fail("expected a list of objects");
+  SceneSection scene = parse_scene(root["scene"], base_dir);
+  s.objects = std::move(scene.objects);
+  s.wanted = std::move(scene.wanted);
+  s.unwanted = std::move(scene.unwanted);
   std::set<std::string> names;
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    Object obj = parse_object(objects.at(i), base_dir);
-    if (!names.insert(obj.name).second) {
-      objects.at(i)["name"].fail("duplicate object name '" + obj.name + "'");
-    }
-    s.objects.push_back(std::move(obj));
-  }
-  s.wanted = parse_pairs(scene, "wanted");
-  s.unwanted = parse_pairs(scene, "unwanted");
+  for (const auto& o : s.objects) names.insert(o.name);
   if (root.has("truth")) {
     const config::Node t = root["truth"];
     s.truth = parse_truth(t, base_dir);

@@ -53,6 +53,8 @@ struct Shape {
   double scale = 1.0;
   bool convex = false;    ///< true for box and convex; the mesh's `convex` flag otherwise
   geometry::Pose X_OS = geometry::Pose::Identity();
+  /// Where the file gives it, for the errors of builders that check more (the station's B-rep).
+  std::optional<config::Node> node;
 
   /// Vertices in the object frame O (box corners for kBox), X_OS applied.
   std::vector<geometry::Vector3> vertices_in_object() const;
@@ -70,6 +72,8 @@ struct Object {
   double friction = 0.5;      ///< Coulomb coefficient
   std::optional<double> mass_kg;
   int line = 0;               ///< line in the file (for later messages)
+  std::optional<config::Node> node;  ///< where the file gives it (for later messages)
+  bool pieces_given = false;  ///< `pieces` came from the file (else decomposed here, or none)
 
   /// The convex parts the physics uses: `pieces`, or {shape} when there are none.
   std::vector<Shape> convex_parts() const;
@@ -183,6 +187,18 @@ struct RobotSection {
 RobotSection parse_robot_section(const config::Node& robot, const std::string& base_dir,
                                  double max_gripper_opening_m);
 
+/// The `scene:` section: the operator's model (schema docs/scene_schema.md).
+struct SceneSection {
+  std::vector<Object> objects;
+  std::vector<std::pair<std::string, std::string>> wanted, unwanted;  ///< §5.6 collision lists
+};
+
+/// Parses a `scene:` node. With `decompose`, a concave shape given without `pieces` gets its
+/// exact convex decomposition (Object::pieces); without, its pieces stay empty for a builder that
+/// checks the mesh first (the station's B-rep). @throws config::Error at the field (unknown
+/// keys, no objects list, empty or duplicate names, bad shapes or pairs, a failed decomposition).
+SceneSection parse_scene(const config::Node& scene, const std::string& base_dir, bool decompose = true);
+
 struct Scenario {
   std::string source;    ///< the file it came from
   std::string base_dir;  ///< its folder (relative paths resolve against it)
@@ -215,7 +231,7 @@ Scenario load_scenario(const std::string& path);
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir);
 
 /// Individual sections (exposed for tests and for other loaders).
-Object parse_object(const config::Node& node, const std::string& base_dir);
+Object parse_object(const config::Node& node, const std::string& base_dir, bool decompose = true);
 Shape parse_shape(const config::Node& node, const std::string& base_dir);
 geometry::Pose parse_pose(const config::Node& node);  ///< {xyz_m, rpy_rad}, both optional
 Truth parse_truth(const config::Node& node, const std::string& base_dir);

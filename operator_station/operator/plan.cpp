@@ -161,7 +161,7 @@ void parse_move_to(const config::Node& m, Step& st) {
     if (m.has("offset_m") || m.has("rpy_rad")) {
       m[m.has("offset_m") ? "offset_m" : "rpy_rad"].fail("only with relative_to (pose gives the whole target)");
     }
-    st.target.X_W_target = world::parse_pose(m["pose"]);
+    st.target.X_W_target = scenario::parse_pose(m["pose"]);
   } else {
     const config::Node r = m["relative_to"];
     st.target.relative_to = r.as<std::string>();

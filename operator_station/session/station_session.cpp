@@ -65,9 +65,11 @@ const char* to_string(Phase phase) {
 }
 
 SessionModel model_of(const scenario::Scenario& s) {
-  if (s.source.empty()) throw std::invalid_argument("the scenario has no source file to read its scene from");
   SessionModel m;
-  m.scene = world::load_scene_file(s.source);
+  m.scene = world::build_scene(s.objects, s.wanted, s.unwanted);
+  if (m.scene.find(kToolName) != nullptr) {
+    throw std::invalid_argument(s.source + ": scene object name '" + kToolName + "' is reserved for the station's tool");
+  }
   m.robot = s.robot.model;
   m.q0 = s.robot.initial_given ? s.robot.q0 : robot::default_start_configuration(m.robot);
   // The workcell runner's start pose of E: FK of the stated configuration, else its default.

@@ -56,9 +56,10 @@ struct SessionModel {
   double gripper_opening_m = 0.06;             ///< the fingers' opening
 };
 
-/// The model of a scenario, as the workcell starts: its scene (`scene:`), robot, initial
-/// configuration (else robot::default_start_configuration) and gripper opening.
-/// @throws config::Error from the scene (FILE:LINE:COL: field: reason).
+/// The model of a scenario, as the workcell starts: its scene (`scene:`, as B-reps), robot,
+/// initial configuration (else robot::default_start_configuration) and gripper opening.
+/// @throws config::Error from the B-rep checks (FILE:LINE:COL: field: reason);
+/// std::invalid_argument naming the file when an object is named kToolName.
 SessionModel model_of(const scenario::Scenario& scenario);
 
 struct SessionConfig {

@@ -1,90 +1,64 @@
 #include "operator_station/world/scene.h"
 
 #include "common/geometry/convex_decomposition.h"
-
 #include "common/geometry/mesh_file.h"
-#include "common/geometry/pose.h"
 
-#include <set>
+#include <optional>
 
 namespace teleprog::world {
 namespace {
 
-struct ShapeSpec {
-  Polyhedron shape;
-  bool declared_convex = false;  // type convex/box, or mesh with convex: true
-};
-
-ShapeSpec parse_shape(const config::Node& node, const std::string& base_dir) {
-  const std::string type = node.required<std::string>("type");
-  ShapeSpec spec;
-  try {
-    if (type == "box") {
-      node.check_keys({"type", "size_m", "pose"});
-      const Vector3 size = node.required<Vector3>("size_m");
-      if (size.minCoeff() <= 0) node["size_m"].fail("box sides must be positive");
-      spec.shape = Polyhedron::box(size);
-      spec.declared_convex = true;
-    } else if (type == "convex") {
-      node.check_keys({"type", "vertices_m", "pose"});
-      spec.shape = Polyhedron::convex_hull(node["vertices_m"].as<std::vector<Vector3>>(), true);
-      spec.declared_convex = true;
-    } else if (type == "mesh") {
-      node.check_keys({"type", "file", "scale", "vertices_m", "faces", "convex", "pose"});
-      spec.declared_convex = node.optional<bool>("convex", false);
-      if (node.has("file") == node.has("vertices_m")) {
-        node.fail("a mesh needs either 'file' (OBJ or STL) or 'vertices_m' with 'faces'");
-      }
-      if (node.has("file")) {
-        const std::string file = node.required<std::string>("file");
-        const double scale = node.optional<double>("scale", 1.0);
-        if (scale <= 0) node["scale"].fail("scale must be positive");
-        if (!geometry::mesh_format_from_path(file)) {
-          node["file"].fail("unsupported mesh format '" + geometry::mesh_file_extension(file) +
-                            "' (expected Wavefront .obj or STL .stl)");
-        }
-        try {
-          spec.shape = Polyhedron::load_mesh_file(config::resolve_path(base_dir, file), scale);
-        } catch (const PolyhedronError& e) {
-          node["file"].fail(e.what());
-        }
-      } else {
-        const auto vertices = node["vertices_m"].as<std::vector<Vector3>>();
-        const config::Node faces = node["faces"];
-        if (!faces.is_sequence()) faces.fail("expected a list of vertex index lists");
-        std::vector<std::vector<int>> loops;
-        for (std::size_t i = 0; i < faces.size(); ++i) {
-          const config::Node f = faces.at(i);
-          if (!f.is_sequence()) f.fail("expected a list of vertex indices");
-          std::vector<int> loop;
-          for (std::size_t k = 0; k < f.size(); ++k) loop.push_back(f.at(k).as<int>());
-          loops.push_back(loop);
-        }
-        spec.shape = Polyhedron::from_mesh(vertices, loops);
-      }
-      if (spec.declared_convex && !spec.shape.is_convex()) {
-        int concave = -1;
-        for (std::size_t e = 0; e < spec.shape.edges().size() && concave < 0; ++e) {
-          if (spec.shape.edges()[e].convexity == Convexity::concave) concave = static_cast<int>(e);
-        }
-        node["convex"].fail(
-            "the mesh is declared convex but is not" +
-            (concave >= 0 ? " (edge " + std::to_string(spec.shape.edges()[concave].v0) + "-" +
-                                std::to_string(spec.shape.edges()[concave].v1) + " is concave)"
-                          : std::string(" (a vertex lies outside a face plane)")));
-      }
-    } else {
-      node["type"].fail("unknown shape type '" + type + "' (expected box, convex or mesh)");
-    }
-  } catch (const PolyhedronError& e) {
-    node.fail(e.what());
-  }
-  if (node.has("pose")) spec.shape = spec.shape.transformed(parse_pose(node["pose"]));
-  return spec;
+// A B-rep error located at the shape's node (or at `key` of it) when the loader gave one.
+[[noreturn]] void fail_at(const std::optional<config::Node>& node, const std::string& key, const std::string& message) {
+  if (!node) throw config::Error("", 0, 0, "", message);
+  if (!key.empty() && node->has(key)) (*node)[key].fail(message);
+  node->fail(message);
 }
 
-// The exact convex decomposition of a non-convex shape given without `pieces:`.
-std::vector<Polyhedron> decompose(const Polyhedron& shape, const config::Node& node) {
+std::string concavity(const Polyhedron& shape) {
+  for (const auto& e : shape.edges()) {
+    if (e.convexity == Convexity::concave) {
+      return " (edge " + std::to_string(e.v0) + "-" + std::to_string(e.v1) + " is concave)";
+    }
+  }
+  return " (a vertex lies outside a face plane)";
+}
+
+Polyhedron mesh_brep(const scenario::Shape& s) {
+  if (s.mesh_file.empty()) return Polyhedron::from_mesh(s.vertices_m, s.faces);
+  try {
+    return Polyhedron::from_mesh(s.vertices_m, s.faces);
+  } catch (const PolyhedronError& e) {
+    // STL has no vertex numbers of its own: say what the numbers in the reason count.
+    const bool stl = geometry::mesh_format_from_path(s.mesh_file) == geometry::MeshFormat::kStl;
+    fail_at(s.node, "file",
+            s.mesh_file + ": " + e.what() +
+                (stl ? " (STL: faces are the facets in file order and vertices the distinct welded corners in "
+                       "order of first use, both from 0)"
+                     : ""));
+  }
+}
+
+/// The shape's B-rep in the object frame (its `pose` applied).
+Polyhedron brep_of(const scenario::Shape& s) {
+  Polyhedron shape;
+  try {
+    switch (s.type) {
+      case scenario::ShapeType::kBox: shape = Polyhedron::box(s.size_m); break;
+      case scenario::ShapeType::kConvex: shape = Polyhedron::convex_hull(s.vertices_m, true); break;
+      case scenario::ShapeType::kMesh: shape = mesh_brep(s); break;
+    }
+  } catch (const PolyhedronError& e) {
+    fail_at(s.node, "", e.what());
+  }
+  if (s.type == scenario::ShapeType::kMesh && s.convex && !shape.is_convex()) {
+    fail_at(s.node, "convex", "the mesh is declared convex but is not" + concavity(shape));
+  }
+  return s.X_OS.isApprox(Pose::Identity(), 0.0) ? shape : shape.transformed(s.X_OS);
+}
+
+// The exact convex decomposition of the B-rep of a concave shape given without `pieces:`.
+std::vector<Polyhedron> decompose(const Polyhedron& shape, const std::optional<config::Node>& node) {
   std::vector<std::vector<int>> loops;
   for (const auto& f : shape.faces()) loops.push_back(f.loop);
   std::vector<Polyhedron> pieces;
@@ -93,24 +67,43 @@ std::vector<Polyhedron> decompose(const Polyhedron& shape, const config::Node& n
       pieces.push_back(Polyhedron::convex_hull(piece.vertices, false));
     }
   } catch (const std::exception& e) {  // ConvexDecompositionError, PolyhedronError
-    node.fail(geometry::decomposition_failure(e.what()));
+    fail_at(node, "", geometry::decomposition_failure(e.what()));
   }
   return pieces;
 }
 
-std::vector<NamePair> parse_pairs(const config::Node& root, const std::string& key) {
-  std::vector<NamePair> pairs;
-  if (!root.has(key)) return pairs;
-  const config::Node list = root[key];
-  if (!list.is_sequence()) list.fail("expected a list of [object, object] pairs");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const config::Node p = list.at(i);
-    if (!p.is_sequence() || p.size() != 2) p.fail("expected a pair [object, object]");
-    NamePair pair{p.at(0).as<std::string>(), p.at(1).as<std::string>()};
-    if (pair.first == pair.second) p.fail("a pair needs two different objects");
-    pairs.push_back(pair);
+/// The convex pieces: the file's (each checked), the common loader's decomposition of a concave
+/// shape (or the B-rep's, when the loader left it), or the shape itself.
+std::vector<Polyhedron> pieces_of(const scenario::Object& o, const Polyhedron& shape) {
+  std::vector<Polyhedron> pieces;
+  if (o.pieces.empty()) return shape.is_convex() ? std::vector<Polyhedron>{shape} : decompose(shape, o.shape.node);
+  double volume_m3 = 0;
+  for (const auto& p : o.pieces) {
+    Polyhedron piece = o.pieces_given ? brep_of(p) : Polyhedron::convex_hull(p.vertices_in_object(), false);
+    if (!piece.is_convex()) fail_at(p.node, "", "a piece of a convex decomposition must be convex");
+    volume_m3 += piece.volume_m3();
+    pieces.push_back(std::move(piece));
   }
-  return pairs;
+  if (o.pieces_given && volume_m3 < 0.99 * shape.volume_m3()) {
+    fail_at(o.node, "pieces",
+            "the pieces cover only " + std::to_string(volume_m3) + " m^3 of the shape's " +
+                std::to_string(shape.volume_m3()) + " m^3");
+  }
+  return pieces;
+}
+
+Object object_of(const scenario::Object& o) {
+  Object obj;
+  obj.name = o.name;
+  obj.X_WO = o.X_WO;
+  obj.shape = brep_of(o.shape);
+  obj.pieces = pieces_of(o, obj.shape);
+  obj.fixed = o.fixed;
+  obj.movable = o.movable;
+  obj.pushable = o.pushable;
+  obj.friction = o.friction;
+  obj.mass_kg = o.mass_kg;
+  return obj;
 }
 
 }  // namespace
@@ -122,69 +115,19 @@ const Object* Scene::find(const std::string& name) const {
   return nullptr;
 }
 
-Pose parse_pose(const config::Node& node) {
-  node.check_keys({"xyz_m", "rpy_rad"});
-  const Vector3 xyz = node.optional<Vector3>("xyz_m", Vector3::Zero());
-  const Vector3 rpy = node.optional<Vector3>("rpy_rad", Vector3::Zero());
-  return geometry::make_pose_rpy(xyz, rpy);
+Scene build_scene(const std::vector<scenario::Object>& objects, const std::vector<NamePair>& wanted,
+                  const std::vector<NamePair>& unwanted) {
+  Scene scene;
+  for (const auto& o : objects) scene.objects.push_back(object_of(o));
+  scene.wanted = wanted;
+  scene.unwanted = unwanted;
+  return scene;
 }
 
 Scene load_scene(const config::Node& root, const std::string& base_dir) {
-  root.check_keys({"objects", "wanted", "unwanted"});
-  Scene scene;
-  const config::Node objects = root["objects"];
-  if (!objects.is_sequence()) objects.fail("expected a list of objects");
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    const config::Node o = objects.at(i);
-    o.check_keys({"name", "shape", "pieces", "pose", "fixed", "movable", "pushable", "friction",
-                  "mass_kg"});
-    Object obj;
-    obj.name = o.required<std::string>("name");
-    if (obj.name.empty()) o["name"].fail("empty object name");
-    if (!names.insert(obj.name).second) o["name"].fail("duplicate object name '" + obj.name + "'");
-    obj.X_WO = o.has("pose") ? parse_pose(o["pose"]) : Pose::Identity();
-    const ShapeSpec spec = parse_shape(o["shape"], base_dir);
-    obj.shape = spec.shape;
-    if (o.has("pieces")) {
-      const config::Node pieces = o["pieces"];
-      if (!pieces.is_sequence() || pieces.size() == 0) pieces.fail("expected a non-empty list of convex pieces");
-      double volume = 0;
-      for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const ShapeSpec piece = parse_shape(pieces.at(k), base_dir);
-        if (!piece.shape.is_convex()) {
-          pieces.at(k).fail("a piece of a convex decomposition must be convex");
-        }
-        volume += piece.shape.volume_m3();
-        obj.pieces.push_back(piece.shape);
-      }
-      if (volume < 0.99 * obj.shape.volume_m3()) {
-        pieces.fail("the pieces cover only " + std::to_string(volume) + " m^3 of the shape's " +
-                    std::to_string(obj.shape.volume_m3()) + " m^3");
-      }
-    } else if (!obj.shape.is_convex()) {
-      obj.pieces = decompose(obj.shape, o["shape"]);
-    } else {
-      obj.pieces.push_back(obj.shape);
-    }
-    obj.fixed = o.optional<bool>("fixed", true);
-    obj.movable = o.optional<bool>("movable", false);
-    obj.pushable = o.optional<bool>("pushable", false);
-    if (!o.has("fixed") && (obj.movable || obj.pushable)) obj.fixed = false;
-    if (obj.fixed && (obj.movable || obj.pushable)) {
-      o["fixed"].fail("an object cannot be fixed and movable or pushable");
-    }
-    obj.friction = o.optional<double>("friction", 0.5);
-    if (obj.friction < 0) o["friction"].fail("friction must be >= 0");
-    if (o.has("mass_kg")) {
-      obj.mass_kg = o.required<double>("mass_kg");
-      if (*obj.mass_kg <= 0) o["mass_kg"].fail("mass must be positive");
-    }
-    scene.objects.push_back(std::move(obj));
-  }
-  scene.wanted = parse_pairs(root, "wanted");
-  scene.unwanted = parse_pairs(root, "unwanted");
-  return scene;
+  // The B-rep checks the mesh before a decomposition would trip over what they name precisely.
+  const scenario::SceneSection s = scenario::parse_scene(root, base_dir, /*decompose=*/false);
+  return build_scene(s.objects, s.wanted, s.unwanted);
 }
 
 Scene load_scene_file(const std::string& path) {

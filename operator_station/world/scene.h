@@ -1,8 +1,14 @@
 #pragma once
-// The operator's model of the workcell (seed §5.1, §4.7): rigid polyhedral objects loaded from the
-// `scene:` part of a scenario file. Schema: docs/scene_schema.md.
+// The operator's model of the workcell (seed §5.1, §4.7): rigid polyhedral objects built from the
+// `scene:` part of a scenario file. Schema: docs/scene_schema.md. The file is read by the one
+// scene loader both sites share (common/scenario: scenario::parse_scene); this unit builds the
+// station's boundary representations from its objects and checks what only a B-rep can (closed,
+// manifold, outward, declared-convex shapes that are, pieces that cover the shape).
+//
+//   const world::Scene scene = world::build_scene(scenario.objects, scenario.wanted, scenario.unwanted);
 
 #include "common/config/config.h"
+#include "common/scenario/scenario.h"
 #include "operator_station/world/polyhedron.h"
 
 #include <optional>
@@ -33,17 +39,21 @@ struct Scene {
   const Object* find(const std::string& name) const;
 };
 
-/// Builds the scene from a scenario's `scene:` node. Mesh file paths are relative to
-/// `base_dir` (normally the scenario file's folder). @throws config::Error
+/// The B-rep scene of the common loader's objects and collision lists. @throws config::Error
+/// "FILE:LINE:COL: FIELD: reason" at the object's field for open or non-manifold meshes, inward
+/// normals, degenerate faces, convex shapes with points inside the hull, shapes declared convex
+/// that are not, non-convex pieces and pieces that do not cover the shape.
+Scene build_scene(const std::vector<scenario::Object>& objects, const std::vector<NamePair>& wanted,
+                  const std::vector<NamePair>& unwanted);
+
+/// Parses a scenario's `scene:` node (scenario::parse_scene) and builds it. Mesh file paths are
+/// relative to `base_dir` (normally the scenario file's folder). @throws config::Error
 /// "FILE:LINE:COL: FIELD: reason" for every invalid input (unknown shape types or keys, NaN or
-/// infinite numbers, open or non-manifold meshes, inward normals, degenerate faces, shapes
-/// declared convex that are not, non-convex pieces, duplicate names).
+/// infinite numbers, duplicate names, and everything build_scene checks).
 Scene load_scene(const config::Node& scene, const std::string& base_dir);
 
-/// Loads a scenario file and its `scene:` part. @throws config::Error as above.
+/// Loads a scenario file's `scene:` part (the rest of the file is not checked).
+/// @throws config::Error as above.
 Scene load_scene_file(const std::string& scenario_path);
-
-/// Pose from {xyz_m: [x, y, z], rpy_rad: [rx, ry, rz]} (Paul RPY, both optional).
-Pose parse_pose(const config::Node& node);
 
 }  // namespace teleprog::world
