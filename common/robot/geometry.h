@@ -66,7 +66,8 @@ struct GripperParams {
   double finger_length_m = 0.07;     ///< along z6, from the palm's front face
   double finger_thickness_m = 0.012; ///< along y6
   double finger_width_m = 0.02;      ///< along x6
-  double max_opening_m = 0.08;
+  double max_opening_m = 0.08;       ///< the widest the fingers open (finger pads' gap)
+  double start_opening_m = 0.06;     ///< the gap at the start and after a release (both sites)
 };
 
 struct GripperGeometry {

@@ -24,6 +24,7 @@
 //     program: table_touch.tp                    # a written teleprogram (instead of a plan)
 
 #include "common/config/config.h"
+#include "common/robot/geometry.h"
 #include "common/robot/robot_model.h"
 #include "common/geometry/pose.h"
 
@@ -124,7 +125,8 @@ struct WristParams {
   geometry::Vector3 damping_Nms_per_rad{0.2, 0.2, 0.2};
   /// Sensor/spring frame S in the flange E; default: on the flange axis at the gripper's mounting
   /// face (the palm's back face, 56.25 mm out, robot/geometry.h GripperParams::palm_offset_m).
-  geometry::Pose X_ES = geometry::make_pose(geometry::Matrix3::Identity(), geometry::Vector3(0, 0, 0.05625));
+  geometry::Pose X_ES = geometry::make_pose(geometry::Matrix3::Identity(),
+                                            geometry::Vector3(0, 0, robot::GripperParams{}.palm_offset_m));
 };
 
 struct SensorParams {
@@ -134,7 +136,7 @@ struct SensorParams {
 };
 
 struct GripperParams {
-  double max_opening_m = 0.08;
+  double max_opening_m = robot::GripperParams{}.max_opening_m;
   double squeeze_force_N = 40.0;   ///< finger motor force limit
   double grasp_force_N = 5.0;      ///< squeeze (each finger) above which a grasp is detected
   double palm_mass_kg = 0.6;

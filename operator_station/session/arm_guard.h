@@ -28,7 +28,7 @@ namespace teleprog::session {
 
 struct ArmGuardOptions {
   world::WorldParams world;
-  double opening_m = 0.06;            ///< gripper opening (the session's)
+  double opening_m = robot::GripperParams{}.start_opening_m;  ///< gripper opening (the session's)
   std::string held;                   ///< object attached to E ("" none); placed in `scene` already
   std::vector<std::string> ignored;   ///< scene objects the guard does not monitor
 };

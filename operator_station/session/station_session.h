@@ -53,7 +53,7 @@ struct SessionModel {
   robot::RobotModel robot; ///< with its base X_WB
   robot::Joints q0 = robot::Joints::Zero();    ///< the arm at the start
   geometry::Pose X_WE0 = geometry::Pose::Identity();  ///< E at the start (the workcell's)
-  double gripper_opening_m = 0.06;             ///< the fingers' opening
+  double gripper_opening_m = robot::GripperParams{}.start_opening_m;  ///< the fingers' opening
 };
 
 /// The model of a scenario, as the workcell starts: its scene (`scene:`, as B-reps), robot,

@@ -63,7 +63,7 @@ void VirtualSite::observe(master::Observation& out) const {
   master::observe(*world_, loop_->last_world(), loop_->modes().mode(), out);
 }
 
-void VirtualSite::rebuild(const Pose& X_WE, bool at_start) {
+void VirtualSite::rebuild(Pose X_WE, bool at_start) {
   // What rides on E as MO: the pushed object while pushing (§6.4: rigidly attached), else the
   // grasped one, else the tool itself. A grasped object that pushes rides on E as well.
   const std::string& attached = !pushed_.empty() ? pushed_ : grip_.object;

@@ -22,6 +22,7 @@
 // Frames: W world, E the commanded end effector (DH frame 6 of the PUMA, the flange's frame;
 // X_6E = I), O an object. Units SI.
 
+#include "common/robot/geometry.h"
 #include "common/robot/kinematics.h"
 #include "common/robot/robot_model.h"
 #include "operator_station/master/operator_io.h"
@@ -52,7 +53,7 @@ struct Grip {
 struct SiteParams {
   world::WorldParams world;
   master::LoopParams loop;
-  double gripper_opening_m = 0.06;  ///< the fingers' opening: the tool's size
+  double gripper_opening_m = robot::GripperParams{}.start_opening_m;  ///< the fingers' opening: the tool's size
 };
 
 class VirtualSite {
@@ -112,7 +113,7 @@ class VirtualSite {
   void observe(master::Observation& out) const;
 
  private:
-  void rebuild(const geometry::Pose& X_WE, bool at_start = false);
+  void rebuild(geometry::Pose X_WE, bool at_start = false);  // by value: the old World it may point into goes
   void rebuild_arm(bool at_start);
   void make_loop();
   void begin_push();

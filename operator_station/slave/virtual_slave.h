@@ -94,7 +94,7 @@ struct SlaveParams {
     return o;
   }();
   robot::GripperParams gripper;
-  double initial_opening_m = 0.06;  ///< finger gap at start and after release
+  double initial_opening_m = robot::GripperParams{}.start_opening_m;  ///< finger gap at start and after release
   /// E in L6; empty: the gripper grasp frame X_6G.
   std::optional<Pose> X_6E;
   std::string name_prefix = "puma";

@@ -26,7 +26,9 @@
 // hold the commanded pose; large (> comply_force_N) or dynamic (|df/dt| > rate) -> comply (every
 // axis in force control towards zero wrench) to limit damage. step() never throws.
 
+#include "common/robot/geometry.h"
 #include "common/robot/robot_model.h"
+#include "common/scenario/scenario.h"
 #include "remote_workcell/control/dynamics.h"
 #include "remote_workcell/control/servo.h"
 
@@ -95,16 +97,17 @@ struct ControllerParams {
   ServoGains servo;
   double cartesian_hz = 1000.0;           ///< hybrid controller rate (<= the step rate)
   // Motion defaults (App. B.2 Time 0 / default velocities, B.5 tolerances).
-  double max_speed_m_per_s = 0.1;
-  double max_accel_m_per_s2 = 0.5;
-  double max_rot_speed_rad_per_s = 0.5;
-  double max_rot_accel_rad_per_s2 = 2.0;
-  double max_guard_m = 0.02;
-  double max_guard_rad = 0.1;
+  // (each default is the scenario schema's, common/scenario/scenario.h: one place)
+  double max_speed_m_per_s = scenario::MotionDefaults{}.max_speed_m_per_s;
+  double max_accel_m_per_s2 = scenario::MotionDefaults{}.max_accel_m_per_s2;
+  double max_rot_speed_rad_per_s = scenario::MotionDefaults{}.max_rot_speed_rad_per_s;
+  double max_rot_accel_rad_per_s2 = scenario::MotionDefaults{}.max_rot_accel_rad_per_s2;
+  double max_guard_m = scenario::MotionDefaults{}.max_guard_m;
+  double max_guard_rad = scenario::MotionDefaults{}.max_guard_rad;
   // Force control through the compliant wrist.
-  Vector3 wrist_stiffness_N_per_m{5000.0, 5000.0, 5000.0};
-  Vector3 wrist_stiffness_Nm_per_rad{50.0, 50.0, 50.0};
-  Pose X_ES = geometry::make_pose(geometry::Matrix3::Identity(), Vector3(0, 0, 0.05625));  ///< sensor in flange
+  Vector3 wrist_stiffness_N_per_m = scenario::WristParams{}.stiffness_N_per_m;
+  Vector3 wrist_stiffness_Nm_per_rad = scenario::WristParams{}.stiffness_Nm_per_rad;
+  Pose X_ES = scenario::WristParams{}.X_ES;  ///< sensor in flange
   Vector3 gravity_W{0.0, 0.0, -9.81};  ///< [m/s^2] for the payload compensation (set_payload)
   double force_time_constant_s = 0.05;    ///< tau_f of the admittance loop
   double max_force_speed_m_per_s = 0.05;  ///< speed limit of force-controlled axes
@@ -112,18 +115,18 @@ struct ControllerParams {
   double wrench_filter_s = 0.005;         ///< first-order low-pass on the F/T reading
   double accel_filter_s = 0.01;
   // Safety (always active).
-  double max_force_N = 60.0;
-  double max_torque_Nm = 6.0;
-  double free_motion_force_N = 8.0;       ///< change of |f| during an unguarded Move
-  double comply_force_N = 100.0;
-  double dynamic_force_rate_N_per_s = 2000.0;
+  double max_force_N = scenario::SafetyLimits{}.max_force_N;
+  double max_torque_Nm = scenario::SafetyLimits{}.max_torque_Nm;
+  double free_motion_force_N = scenario::SafetyLimits{}.free_motion_force_N;  ///< change of |f| during an unguarded Move
+  double comply_force_N = scenario::SafetyLimits{}.comply_force_N;
+  double dynamic_force_rate_N_per_s = scenario::SafetyLimits{}.dynamic_force_rate_N_per_s;
   /// Joint tracking error beyond which a collision of the ARM (invisible to the wrist sensor) is
   /// assumed: "excessive or premature motor torques" (§4.9).
   double max_joint_error_rad = 0.01;
   // Gripper.
   double grasp_min_opening_m = 0.002;     ///< closed this far with nothing detected: failed
   double release_margin_m = 0.01;         ///< Release opens to at least object width + this
-  double gripper_max_opening_m = 0.08;
+  double gripper_max_opening_m = robot::GripperParams{}.max_opening_m;
   double dls_damping = 0.01;
 };
 

@@ -62,16 +62,16 @@ struct InsertParams {
   double depth_tolerance_m = 0.002;       ///< bottoming this close to the depth counts as inserted
   /// Axial wrist compliance used to estimate where the peg tip is from the flange and the
   /// measured force (tip = flange - f_axis / k).
-  double wrist_stiffness_N_per_m = 5000.0;
+  double wrist_stiffness_N_per_m = scenario::WristParams{}.stiffness_N_per_m.z();
   std::size_t max_search_legs = 2000;     ///< bound on the spiral's primitives
 };
 
 struct InterpreterConfig {
   Pose X_WB = Pose::Identity();           ///< robot base (frame KB)
   scenario::SymbolicForces forces;        ///< App. B.5 values of the symbols
-  double default_max_guard_m = 0.02;      ///< without a Tolerance statement
-  double default_max_guard_rad = 0.1;
-  double gripper_max_opening_m = 0.08;
+  double default_max_guard_m = scenario::MotionDefaults{}.max_guard_m;  ///< without a Tolerance statement
+  double default_max_guard_rad = scenario::MotionDefaults{}.max_guard_rad;
+  double gripper_max_opening_m = robot::GripperParams{}.max_opening_m;
   std::string source = "workcell";
   InsertParams insert;
 };

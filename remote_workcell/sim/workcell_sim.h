@@ -58,7 +58,7 @@ struct SimOptions {
   scenario::SensorParams sensor;
   scenario::GripperParams gripper;
   robot::GripperParams gripper_geometry;  ///< palm and finger dimensions in the flange frame
-  double initial_opening_m = 0.06;
+  double initial_opening_m = robot::GripperParams{}.start_opening_m;
   double robot_friction = 1.0;            ///< robot links, palm and fingers
   double collision_margin_m = 0.001;
 };
