@@ -481,15 +481,15 @@ void VirtualSlave::set_monitoring(const std::vector<world::NamePair>& wanted,
 }
 
 void VirtualSlave::record_queries(bool on) {
-  record_ = on;
-  world_.record_queries(on);
+  recorder_ = on ? std::make_unique<world::QueryRecorder>() : nullptr;
+  world_.set_query_recorder(recorder_.get());
   queries_.clear();
 }
 
 void VirtualSlave::log_queries(bool clear) {
-  if (!record_) return;
+  if (!recorder_) return;
   if (clear) queries_.clear();
-  queries_.insert(queries_.end(), world_.last_queries().begin(), world_.last_queries().end());
+  queries_.insert(queries_.end(), recorder_->last().begin(), recorder_->last().end());
 }
 
 // ---- inspection -------------------------------------------------------------------------------
@@ -543,12 +543,13 @@ std::vector<Clearance> VirtualSlave::clearances() const {
     const Pose X_WF = world_.frame_pose(b.frame);
     for (const auto& o : world_.scene().objects) {
       if (o.name == held()) continue;
+      const Pose X_WO = world_.body_pose(world_.find_body(o.name));  // where it is now
       for (const auto& pa : b.pieces) {
         for (const auto& pb : o.pieces) {
-          const double lb = (X_WF * pa.sphere_center_O() - o.X_WO * pb.sphere_center_O()).norm() -
+          const double lb = (X_WF * pa.sphere_center_O() - X_WO * pb.sphere_center_O()).norm() -
                             pa.sphere_radius_m() - pb.sphere_radius_m();
           if (lb >= best.distance_m) continue;
-          const world::ExactDistance d = world::exact_convex_distance(pa, X_WF, pb, o.X_WO);
+          const world::ExactDistance d = world::exact_convex_distance(pa, X_WF, pb, X_WO);
           if (d.distance_m < best.distance_m || (d.overlapping && !best.overlapping)) {
             best.distance_m = d.distance_m;
             best.overlapping = d.overlapping;

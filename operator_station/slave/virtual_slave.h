@@ -32,6 +32,7 @@
 #include "common/robot/slave.h"
 #include "operator_station/world/world.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -203,7 +204,7 @@ class VirtualSlave {
   /// Narrow-phase pairs (with poses) of the last step, World step and consistency evaluation
   /// together: for benchmarks that time the same FCL calls bare. Off by default.
   void record_queries(bool on);
-  const std::vector<world::World::PairPose>& last_queries() const { return queries_; }
+  const std::vector<world::PairPose>& last_queries() const { return queries_; }
 
  private:
   void log_queries(bool clear);
@@ -232,8 +233,8 @@ class VirtualSlave {
   std::vector<world::NamePair> wanted_, unwanted_;
   std::vector<world::NamePair> scene_wanted_, scene_unwanted_;
   std::vector<Pose> frame_cmd_;  // scratch: poses of frames 1..n
-  bool record_ = false;
-  std::vector<world::World::PairPose> queries_;
+  std::unique_ptr<world::QueryRecorder> recorder_;  // on the heap: the World points to it
+  std::vector<world::PairPose> queries_;
   SlaveResult result_;
 };
 

@@ -6,14 +6,17 @@
 // d = epsilon and yield contacts and constraints (§5.5, §5.6), unwanted collisions refuse the
 // motion and name both objects.
 //
-// World::step is a plain function of the world state: no threads, clocks or printing; after the
-// first steps it does not allocate unless the number of contacts grows.
-
+// The World is a facade over a model and its data (Pinocchio style): WorldModel (model.h), built
+// once from the Scene (the bodies' B-reps, convex pieces and the distance engine's shapes), and
+// WorldData (data.h), what steps change (poses, what rides on which frame, monitored pairs, broad
+// phase, warm starts, scratch). The algorithms are plain functions over the two (detail/). A step
+// is a plain function of the state: no threads, clocks or printing; after the first steps it does
+// not allocate unless the number of contacts grows.
+//
 #include "common/geometry/displacement.h"
-#include "operator_station/world/contact.h"
-#include "operator_station/world/distance.h"
-#include "operator_station/world/motion.h"
-#include "operator_station/world/scene.h"
+#include "operator_station/world/data.h"
+#include "operator_station/world/model.h"
+#include "operator_station/world/query_recorder.h"
 
 #include <string>
 #include <utility>
@@ -21,79 +24,54 @@
 
 namespace teleprog::world {
 
-struct WorldParams {
-  double epsilon_m = 1e-4;            ///< §5.4 contact envelope: in contact when d <= epsilon
-  double unwanted_epsilon_m = 1e-4;   ///< envelope for unwanted pairs (a safety margin)
-  double contact_tolerance_m = 1e-7;  ///< |d - epsilon| below this counts as "at contact"
-  double penetration_tolerance_m = 1e-9;  ///< d >= epsilon - this is never violated
-  ContactTolerances contact;          ///< §5.5 upgrade tolerances
-  bool realign = true;                ///< §5.5 remove misalignment of upgraded contacts
-  int max_iterations = 60;            ///< per step (bisection steps included)
-  DistanceEngine::Options distance;
-};
-
-enum class StepStatus {
-  ok,                          ///< the whole motion was applied (t = 1)
-  stopped_at_contact,          ///< a wanted pair reached d = epsilon: fraction t < 1 applied
-  refused_unwanted_collision,  ///< an unwanted pair would collide: no motion (t = 0)
-  invalid_command,             ///< non-finite commanded pose: no motion
-  /// Set by the station loop, never by the World: the arm behind E cannot follow the motion
-  /// (joint limit, workspace, joint step; master::MotionGuard): no motion.
-  refused_kinematics,
-};
-const char* to_string(StepStatus s);
-
-struct StepResult {
-  StepStatus status = StepStatus::ok;
-  Pose X_WE = Pose::Identity();  ///< achieved end-effector pose (after realignment)
-  double fraction = 1.0;         ///< contact coefficient t applied, in [0, 1]
-  std::vector<Contact> contacts;      ///< wanted contacts after the step
-  ConstraintSet constraints;          ///< Eq. 11, one per contact
-  std::string blocking_1, blocking_2;  ///< the pair that limited t (moving body, environment)
-  /// Smallest certified distance [m] over the monitored pairs within the step's reach (after
-  /// evaluate or relocate: over the pairs evaluated exactly); infinity when there are none.
-  double min_distance_m = 0;
-  bool penetration = false;   ///< a monitored pair is below epsilon - tolerance (never expected)
-  bool realigned = false;     ///< §5.5 realignment adjusted the pose
-  int distance_queries = 0;   ///< narrow-phase distance calls in this step
-};
-
 class World {
  public:
-  using FrameId = int;
-  static constexpr FrameId kEndEffector = 0;
+  using FrameId = world::FrameId;
+  static constexpr FrameId kEndEffector = world::kEndEffector;
+  static constexpr FrameId kEnvironment = world::kEnvironment;
 
   /// The scene's objects become the environment; X_WE is the initial end-effector pose.
   /// @throws std::invalid_argument on a non-finite pose.
   World(Scene scene, const WorldParams& params, const Pose& X_WE = Pose::Identity());
 
-  const WorldParams& params() const { return params_; }
+  const WorldParams& params() const { return model_.params(); }
   /// Switches the §5.5 realignment of the held object on or off for the following steps (the
   /// virtual slave redoes a step without it when turning E alone would push the arm into an
-  /// envelope).
-  void set_realign(bool on) { params_.realign = on; }
-  const Scene& scene() const { return scene_; }
+  /// envelope). Initially params().realign.
+  void set_realign(bool on) { data_.realign = on; }
+  bool realign() const { return data_.realign; }
+  /// The Scene the World was built from, poses as built: body_pose(find_body(name)) is where an
+  /// object is now.
+  const Scene& scene() const { return model_.scene(); }
+  const WorldModel& model() const { return model_; }
+  const WorldData& data() const { return data_; }
 
   // ---- moving frames and bodies ----
   /// Adds a frame moved by the caller (e.g. a PUMA link frame); returns its id.
+  /// @throws std::invalid_argument on a non-finite pose.
   FrameId add_frame(const std::string& name, const Pose& X_WF);
-  const Pose& frame_pose(FrameId f) const { return frames_.at(f).X_WF; }
+  const Pose& frame_pose(FrameId f) const { return data_.X_WF.at(static_cast<std::size_t>(f)); }
   /// Frames including E (frame 0).
-  std::size_t frame_count() const { return frames_.size(); }
-  const Pose& X_WE() const { return frames_[kEndEffector].X_WF; }
+  std::size_t frame_count() const { return data_.X_WF.size(); }
+  const Pose& X_WE() const { return data_.X_WF[kEndEffector]; }
   /// Moves frames without any collision check (initialisation, teleport).
+  /// @throws std::invalid_argument on a non-finite pose, std::out_of_range on an unknown frame.
   void set_frame_pose(FrameId f, const Pose& X_WF);
   /// Adds a moving body made of convex pieces (in the body frame B) attached to frame f at X_FB
   /// (a robot link, the gripper). @throws std::invalid_argument on a duplicate name or a
   /// non-convex piece.
   void add_moving_body(const std::string& name, FrameId f, const Pose& X_FB,
                        const std::vector<Polyhedron>& pieces);
-  /// Attaches scene object `name` rigidly to E at its current relative pose: it becomes MO.
+
+  // ---- the held object (a scene object) ----
+  /// Attaches scene object `name` rigidly to E at its current relative pose: it becomes MO. The
+  /// previous MO, if another, goes back to the environment where it is (release).
   /// @throws std::invalid_argument when unknown or fixed.
   void grasp(const std::string& name);
-  /// Detaches the held object where it is.
+  /// The MO goes back to the environment where it is (nothing when none).
   void release();
-  const std::string& held() const { return held_name_; }
+  /// The MO's name, "" when none.
+  const std::string& held() const { return data_.held_name; }
 
   // ---- monitored pairs (§5.6) ----
   /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). A pair
@@ -102,8 +80,9 @@ class World {
   /// is unwanted, with both bodies moving along their frames' motions; listed as wanted it is
   /// inactive (contacts and constraints are between a moving body and the environment; a wanted
   /// pair of moving bodies is e.g. the fingers and the object they hold). Two bodies on the same
-  /// frame never move relative to each other: inactive. @throws std::invalid_argument naming an
-  /// unknown body.
+  /// frame never move relative to each other: inactive. The rules apply to the configuration at
+  /// each step (after attach, detach or grasp the same lists may activate other pairs).
+  /// @throws std::invalid_argument naming an unknown body.
   void set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted);
   /// Default lists: held object vs every environment object is wanted, every other moving body
   /// vs every environment object is unwanted. Used when neither the scene nor set_monitoring
@@ -137,141 +116,38 @@ class World {
   double separate(double max_m);
 
   // ---- inspection ----
-  std::size_t body_count() const { return bodies_.size(); }
-  const std::string& body_name(int body) const { return bodies_.at(body).name; }
+  std::size_t body_count() const { return model_.body_count(); }
+  const std::string& body_name(int body) const { return model_.body(body).name; }
   /// Pose of a body in W now.
   Pose body_pose(int body) const;
+  /// The frame a body rides on now (kEnvironment: fixed in W).
+  FrameId body_frame(int body) const { return data_.placement.at(static_cast<std::size_t>(body)).frame; }
+  /// Its pose in that frame now: X_FB, or X_WB in the environment.
+  const Pose& body_placement(int body) const { return data_.placement.at(static_cast<std::size_t>(body)).X_FB; }
   /// The B-rep whose feature indices contacts refer to.
-  const Polyhedron& body_shape(int body) const { return bodies_.at(body).shape; }
-  int find_body(const std::string& name) const;
-  const DistanceEngine& distance_engine() const { return engine_; }
+  const Polyhedron& body_shape(int body) const { return model_.body(body).shape; }
+  int find_body(const std::string& name) const { return model_.find_body(name); }
+  const DistanceEngine& distance_engine() const { return model_.engine(); }
   /// Active monitored piece pairs (after the last step's rebuild of the lists).
-  std::size_t monitored_piece_pairs() const { return units_.size(); }
+  std::size_t monitored_piece_pairs() const { return data_.pairs.size(); }
   /// Entries in the broad phase's waiting heaps, stale ones included (diagnostics: stays within
   /// a small multiple of the parked pairs).
-  std::size_t parked_entries() const;
+  std::size_t parked_entries() const { return data_.broad_phase.parked_entries(); }
 
-  /// Narrow-phase pairs of the last step with their poses (for benchmarks: the same FCL calls).
-  struct PairPose {
-    int shape_a, shape_b;
-    Pose X_WA, X_WB;
-  };
-  const std::vector<PairPose>& last_queries() const { return last_queries_; }
-  void record_queries(bool on) { record_queries_ = on; }
+  /// Records the narrow-phase queries of every following step, evaluate and relocate into
+  /// `recorder` (not owned, must outlive its use; nullptr: off, the default). For benchmarks.
+  void set_query_recorder(QueryRecorder* recorder) { data_.recorder = recorder; }
 
  private:
-  struct Frame {
-    std::string name;
-    Pose X_WF;
-  };
-  struct Body {
-    std::string name;
-    int frame = -1;  // -1: environment (fixed in W for the step)
-    Pose X_FB = Pose::Identity();  // frame -1: X_WB
-    Polyhedron shape;
-    std::vector<int> pieces;  // engine handles
-    int scene_object = -1;
-  };
-  struct Unit {  // one monitored piece pair
-    int moving_body = -1, env_body = -1;  // env_body may move too (unwanted pairs only)
-    int moving_shape = -1, env_shape = -1;  // engine handles
-    bool wanted = true;
-    GjkWarmStart warm;
-  };
-  struct UnitState {
-    bool exact = false;    // d and points valid at this configuration
-    double d = 0, lb = 0;  // distance (exact) and certified lower bound
-    bool overlapping = false;
-    Vector3 pA = Vector3::Zero(), pB = Vector3::Zero();
-  };
+  // The scene object `name`'s body; @throws std::invalid_argument (prefixed by `what`) when
+  // there is none, or (fixed_ok false) when it is fixed.
+  int scene_body(const char* what, const std::string& name, bool fixed_ok) const;
+  void to_environment(int body);      // where it is now
+  void ride_on_E(int body, const Pose& X_EB);
+  void configuration_changed() { data_.pairs_dirty = true; }
 
-  void rebuild_units();
-  // Broad phase: a unit is either active (processed every step) or parked: far from contact,
-  // with a certified lower bound that only the steps' motion bounds can shrink. A parked pair
-  // waits in its moving piece's heap, keyed by the accumulated motion bound of that piece at
-  // which its bound could reach the envelope, so steps touch only the pairs that can matter.
-  // A pair of two moving pieces waits in both pieces' heaps with half its slack each (it cannot
-  // reach the envelope before one of them has used up its half).
-  void activate_all();
-  // A unit's contact envelope: epsilon_m for a wanted pair, unwanted_epsilon_m (a safety margin)
-  // for an unwanted one.
-  double envelope_m(const Unit& u) const;
-  // How close unit i's pieces may be at the step's start and still meet within this step: the
-  // envelope, the motion bound bounds_[i] and the contact tolerance (+1 nm). A certified lower
-  // bound above it rules the pair out for the step.
-  double reach_m(std::size_t i) const;
-  void compute_piece_bounds();  // from motions_
-  void add_travel(double fraction);  // of this step's piece bounds, to the pieces' travel
-  const StepResult& finish_evaluation();  // contacts and finish(0) at the frames' poses
-  void reset_result();  // status ok, no blocking pair, not realigned, no penetration
-  void park(int unit);
-  void wake_parked();
-  Pose piece_pose(int body, const std::vector<Pose>& X_WF) const;
-  // all: every active unit (sphere cull first), else the near ones. far_as_bound: a unit whose
-  // certified lower bound rules out contact within this step (the cull's test) may come back as
-  // that bound (not exact), unrefined: the step sets such units aside.
-  void evaluate_units(const std::vector<Pose>& X_WF, std::vector<UnitState>& out, bool all,
-                      bool far_as_bound = false);
-  void collect_contacts(const std::vector<Pose>& X_WF, const std::vector<UnitState>& state);
-  const StepResult& finish(double fraction);
-
-  Scene scene_;
-  WorldParams params_;
-  DistanceEngine engine_;
-  std::vector<Frame> frames_;
-  std::vector<Body> bodies_;
-  std::string held_name_;
-  int held_body_ = -1;
-
-  std::vector<NamePair> wanted_names_, unwanted_names_;
-  bool explicit_monitoring_ = false;
-  bool units_dirty_ = true;
-  std::vector<Unit> units_;
-  std::vector<UnitState> state_now_;  // at the current configuration
-  bool state_now_valid_ = false;
-
-  // scratch (kept to avoid allocation in step)
-  // Per frame: log of this step's motion, computed for frame_needed_ frames (and for all when
-  // the step stops short); the others still hold an earlier step's.
-  std::vector<Twist> twists_;
-  std::vector<ChordBound> motions_;  // per frame: this step's motion, for the motion bounds
-  std::vector<Pose> X0_, X1_, Xs_;
-  std::vector<UnitState> s_lo_, s_try_, s_hi_;
-  std::vector<double> thresholds_, bounds_;
-  std::vector<double> piece_bounds_;  // per engine shape handle: this step's motion bound
-  std::vector<double> piece_travel_;  // per handle: motion bounds summed over applied steps
-  // The pieces that ride on frames, with their bounding spheres in the frame: what every step
-  // reads for the motion bounds and the parked heaps, in one array (the bodies and the engine's
-  // polyhedra are scattered in memory, and reading them cost a cache miss per piece and step).
-  struct MovingPiece {
-    Vector3 c_F;  // sphere centre in the frame
-    double radius_m;
-    int handle, frame;
-  };
-  std::vector<MovingPiece> moving_pieces_;
-  struct Parked {
-    double key;  // piece_travel_ of the heap's piece at which the unit must be active again
-    int unit;
-    unsigned parking;  // the unit's park_count_ when pushed (older entries are stale)
-    bool operator>(const Parked& o) const { return key > o.key; }
-  };
-  std::vector<std::vector<Parked>> parked_heaps_;  // per moving piece handle, min-heaps
-  std::vector<double> heap_min_;  // per handle: its heap's smallest key [m of travel] (+inf when empty)
-  // Size at which a heap is cleared of stale entries (those of a pair since woken through its
-  // other piece's heap: a piece that never moves would otherwise keep them for ever).
-  std::vector<std::size_t> heap_compact_at_;
-  std::vector<std::size_t> active_;   // sorted unit indices
-  std::vector<char> parked_;          // per unit
-  std::vector<unsigned> park_count_;  // per unit
-  std::vector<double> park_lb_, park_travel_a_, park_travel_b_;  // per unit, at parking
-  std::vector<char> near_;
-  std::vector<char> frame_needed_;  // per frame: a near pair rides on it (this step)
-  std::vector<int> feature_start_;  // per unit: M's and O's last supporting vertex (climb starts)
-  std::vector<Contact> scratch_contacts_;
-  StepResult result_;
-  std::vector<PairPose> last_queries_;
-  bool record_queries_ = false;
-  int queries_ = 0;
+  WorldModel model_;
+  WorldData data_;
 };
 
 }  // namespace teleprog::world

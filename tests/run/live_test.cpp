@@ -181,9 +181,9 @@ Driven drive(station::LiveSession& session, const scenario::Scenario& s, const s
 }
 
 double table_top_z(const station::LiveSession& session) {
-  const auto* table = session.world().scene().find("table");
-  EXPECT_NE(table, nullptr);
-  return table ? table->X_WO.translation().z() + 0.025 : 0.0;  // box 0.05 m high
+  const int table = session.world().find_body("table");
+  EXPECT_GE(table, 0);
+  return table >= 0 ? session.world().body_pose(table).translation().z() + 0.025 : 0.0;  // box 0.05 m high
 }
 
 TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {

@@ -157,6 +157,7 @@ void BM_SlaveStep30ObjectsPumaGripperBlock(benchmark::State& state) { run(state,
 // by IK + FK here, outside any timing).
 struct WorldB {
   std::unique_ptr<World> world;
+  std::unique_ptr<QueryRecorder> recorder;  // the world's (on the heap: WorldB is moved)
   std::vector<std::pair<Pose, std::vector<Pose>>> commands;  // steps alternate between the two
 };
 
@@ -181,7 +182,8 @@ WorldB make_world_b() {
     for (int f = 1; f < 10; ++f) frames.push_back(v->world().frame_pose(f));
     b.commands.emplace_back(cmd, frames);
   }
-  w.record_queries(true);
+  b.recorder = std::make_unique<QueryRecorder>();
+  w.set_query_recorder(b.recorder.get());
   return b;
 }
 
@@ -201,7 +203,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
     benchmark::DoNotOptimize(r.fraction);
     stopped += r.status == StepStatus::stopped_at_contact ? 1 : 0;
     refused += r.status == StepStatus::refused_unwanted_collision ? 1 : 0;
-    timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
+    timings.add(state, test::micros(t0, t1), engine, b.recorder->last(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
   for (int pass = 1; pass < test::StepTimings::kPasses; ++pass) {
@@ -212,7 +214,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
       const auto t0 = Clock::now();
       const StepResult& r = again.world->step(c.first, c.second);
       const auto t1 = Clock::now();
-      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries(),
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.recorder->last(),
                  r.status == StepStatus::stopped_at_contact);
     }
     timings.add_pass(std::move(p));
@@ -225,7 +227,7 @@ void BM_WorldStep30ObjectsPumaGripperBlock(benchmark::State& state) {
   state.counters["refine_iterations_per_call"] =
       static_cast<double>(engine.stats().refine_iterations) / std::max<long long>(1, engine.stats().refined);
   state.counters["piece_pairs"] = static_cast<double>(w.monitored_piece_pairs());
-  state.counters["fcl_calls_per_step"] = static_cast<double>(w.last_queries().size());
+  state.counters["fcl_calls_per_step"] = static_cast<double>(b.recorder->last().size());
 }
 
 // Context: the kinematics alone (slave_step on the current branch + FK of every link frame);

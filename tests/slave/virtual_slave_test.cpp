@@ -84,11 +84,12 @@ void expect_no_penetration(const VirtualSlave& s) {
   const double eps = w.params().epsilon_m, eps_u = w.params().unwanted_epsilon_m;
   for (const auto& env : w.scene().objects) {
     if (env.name == s.held()) continue;
+    const Pose X_WEnv = w.body_pose(w.find_body(env.name));  // where it is now
     for (const auto& b : s.robot_bodies()) {
       const double envelope = (b.link < 0 && !env.fixed) ? eps : eps_u;
       for (const auto& pa : b.pieces) {
         for (const auto& pb : env.pieces) {
-          const auto d = world::exact_convex_distance(pa, w.frame_pose(b.frame), pb, env.X_WO);
+          const auto d = world::exact_convex_distance(pa, w.frame_pose(b.frame), pb, X_WEnv);
           EXPECT_FALSE(d.overlapping) << b.name << " / " << env.name;
           EXPECT_GE(d.distance_m, envelope - 1e-8) << b.name << " / " << env.name;
         }
@@ -99,7 +100,7 @@ void expect_no_penetration(const VirtualSlave& s) {
       const Pose X_WO = w.body_pose(w.find_body(s.held()));
       for (const auto& pa : held->pieces) {
         for (const auto& pb : env.pieces) {
-          const auto d = world::exact_convex_distance(pa, X_WO, pb, env.X_WO);
+          const auto d = world::exact_convex_distance(pa, X_WO, pb, X_WEnv);
           EXPECT_FALSE(d.overlapping) << s.held() << " / " << env.name;
           EXPECT_GE(d.distance_m, eps - 1e-8) << s.held() << " / " << env.name;
         }

@@ -58,14 +58,14 @@ struct StepTimings {
 
   std::vector<double> step_us, bare_us, rerun_us;
   std::vector<char> stopped;              // per step: it stopped at a contact
-  std::vector<World::PairPose> queries;   // every step's queries, in order
+  std::vector<PairPose> queries;   // every step's queries, in order
   std::vector<std::size_t> query_begin;   // step i's queries start at query_begin[i]
 
   /// Records one step that took step_us_measured, its queries (re-run once, interleaved) and
   /// whether it stopped at a contact (its kind in the per-kind figures). Sets the benchmark's
   /// manual iteration time to the step's.
   void add(benchmark::State& state, double step_us_measured, const DistanceEngine& engine,
-           const std::vector<World::PairPose>& step_queries, bool stopped_at_contact) {
+           const std::vector<PairPose>& step_queries, bool stopped_at_contact) {
     state.SetIterationTime(step_us_measured * 1e-6);
     if (step_us.empty()) {  // no reallocation of the recorded queries between steps
       const auto n = static_cast<std::size_t>(state.max_iterations);
@@ -88,10 +88,10 @@ struct StepTimings {
   struct Pass {
     std::vector<double> step_us, rerun_us;
     std::vector<char> stopped;
-    std::vector<World::PairPose> queries;  // every step's, in order
+    std::vector<PairPose> queries;  // every step's, in order
     std::vector<std::size_t> query_begin;
     /// Records one step as add() does.
-    void add_step(double us, const DistanceEngine& engine, const std::vector<World::PairPose>& step_queries,
+    void add_step(double us, const DistanceEngine& engine, const std::vector<PairPose>& step_queries,
                   bool stopped_at_contact) {
       step_us.push_back(us);
       stopped.push_back(stopped_at_contact ? 1 : 0);
@@ -120,7 +120,7 @@ struct StepTimings {
                             pass.stopped == stopped;
     std::size_t differs = queries.size();
     for (std::size_t k = 0; same_shape && k < queries.size() && differs == queries.size(); ++k) {
-      const World::PairPose &a = queries[k], &b = pass.queries[k];
+      const PairPose &a = queries[k], &b = pass.queries[k];
       if (a.shape_a != b.shape_a || a.shape_b != b.shape_b || !(a.X_WA.matrix() == b.X_WA.matrix()) ||
           !(a.X_WB.matrix() == b.X_WB.matrix())) {
         differs = k;
@@ -219,7 +219,7 @@ struct StepTimings {
     return (i + 1 < query_begin.size() ? query_begin[i + 1] : queries.size()) - query_begin[i];
   }
 
-  static double time_calls(const DistanceEngine& engine, const World::PairPose* q, std::size_t n) {
+  static double time_calls(const DistanceEngine& engine, const PairPose* q, std::size_t n) {
     Eigen::Vector3d pa, pb;
     double sink = 0;
     const auto t0 = BenchClock::now();

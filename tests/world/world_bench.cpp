@@ -86,7 +86,8 @@ void command(const Bench& b, long long i, bool move_links, double press_m, Pose*
 void run(benchmark::State& state, Bench (*make)(), bool move_links, double press_m) {
   Bench b = make();
   World& w = *b.world;
-  w.record_queries(true);
+  QueryRecorder recorder;
+  w.set_query_recorder(&recorder);
   test::StepTimings timings;
   Pose cmd;
   std::vector<Pose> link_cmd;
@@ -104,19 +105,20 @@ void run(benchmark::State& state, Bench (*make)(), bool move_links, double press
     contacts = r.contacts.size();
     status_count[static_cast<int>(r.status)]++;
     queries = r.distance_queries;
-    timings.add(state, test::micros(t0, t1), engine, w.last_queries(), r.status == StepStatus::stopped_at_contact);
+    timings.add(state, test::micros(t0, t1), engine, recorder.last(), r.status == StepStatus::stopped_at_contact);
     ++i;
   }
   for (int pass = 1; pass < test::StepTimings::kPasses; ++pass) {
     Bench again = make();
-    again.world->record_queries(true);
+    QueryRecorder again_recorder;
+    again.world->set_query_recorder(&again_recorder);
     test::StepTimings::Pass p = timings.new_pass();
     for (long long k = 0; k < i; ++k) {
       command(again, k, move_links, press_m, &cmd, &link_cmd);
       const auto t0 = Clock::now();
       const StepResult& r = again.world->step(cmd, link_cmd);
       const auto t1 = Clock::now();
-      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again.world->last_queries(),
+      p.add_step(test::micros(t0, t1), again.world->distance_engine(), again_recorder.last(),
                  r.status == StepStatus::stopped_at_contact);
     }
     timings.add_pass(std::move(p));
