@@ -77,6 +77,45 @@ void World::release() {
   configuration_changed();
 }
 
+void World::attach(const std::string& name) {
+  const int b = scene_body("attach", name, false);
+  const BodyPlacement& at = data_.placement[static_cast<std::size_t>(b)];
+  attach(name, at.frame == kEnvironment ? Pose(X_WE().inverse() * at.X_FB) : at.X_FB);
+}
+
+void World::attach(const std::string& name, const Pose& X_EO) {
+  const int b = scene_body("attach", name, false);
+  if (!geometry::is_finite(X_EO)) throw std::invalid_argument("attach: pose of '" + name + "' is not finite");
+  ride_on_E(b, X_EO);
+  if (data_.held_body == b) {
+    data_.held_body = -1;
+    data_.held_name.clear();
+  }
+  configuration_changed();
+}
+
+void World::detach(const std::string& name) {
+  const int b = scene_body("detach", name, true);
+  if (data_.placement[static_cast<std::size_t>(b)].frame == kEnvironment) return;
+  if (data_.held_body == b) {
+    release();
+    return;
+  }
+  to_environment(b);
+  configuration_changed();
+}
+
+void World::move_object(const std::string& name, const Pose& X_WO) {
+  const int b = scene_body("move_object", name, true);
+  if (!geometry::is_finite(X_WO)) throw std::invalid_argument("move_object: pose of '" + name + "' is not finite");
+  BodyPlacement& at = data_.placement[static_cast<std::size_t>(b)];
+  if (at.frame != kEnvironment) {
+    throw std::invalid_argument("move_object: '" + name + "' rides on E (detach it first)");
+  }
+  at.X_FB = X_WO;
+  configuration_changed();
+}
+
 void World::set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted) {
   for (const auto* list : {&wanted, &unwanted}) {
     for (const auto& p : *list) {

@@ -13,6 +13,27 @@
 // is a plain function of the state: no threads, clocks or printing; after the first steps it does
 // not allocate unless the number of contacts grows.
 //
+// Grasp, release, push and environment updates change the configuration in place, without
+// rebuilding the World (the B-reps and FCL shapes stay):
+//
+//   World w(scene_with_tool, params, X_WE);  // the gripper stand-in "tool" is a scene object
+//   w.grasp("tool");                         // MO while nothing is held
+//   w.separate(max_m);
+//   ...                                      // a block is grasped:
+//   w.attach("tool");                        //   the tool rides on E, no longer MO
+//   w.grasp("block");                        //   the block becomes MO at its pose relative to E
+//   w.separate(max_m);
+//   ...                                      // released:
+//   w.release();                             //   the block stays where it is, in the environment
+//   w.grasp("tool");                         //   the tool, still on E, is MO again
+//   w.move_object("table", X_WT_sensed);     // an environment update
+//   w.set_monitoring(wanted, unwanted);      // e.g. a held object pushing another one
+//   w.use_default_monitoring();              //   and back
+//
+// Each change leaves the World exactly as a new World built in that configuration (same scene
+// order, the objects where they now are, the same riders, MO and lists) would be: the next step
+// evaluates every pair afresh, and every step result is the same bit for bit.
+
 #include "common/geometry/displacement.h"
 #include "operator_station/world/data.h"
 #include "operator_station/world/model.h"
@@ -63,15 +84,33 @@ class World {
   void add_moving_body(const std::string& name, FrameId f, const Pose& X_FB,
                        const std::vector<Polyhedron>& pieces);
 
-  // ---- the held object (a scene object) ----
-  /// Attaches scene object `name` rigidly to E at its current relative pose: it becomes MO. The
-  /// previous MO, if another, goes back to the environment where it is (release).
+  // ---- what rides on E (scene objects only) ----
+  /// Makes scene object `name` the MO, the object whose contacts are wanted (default lists):
+  /// attached rigidly to E at its current relative pose when it is in the environment, at the
+  /// pose it has on E when it already rides there (attach). The previous MO, if another,
+  /// goes back to the environment where it is (release); attach it first to keep it on E.
   /// @throws std::invalid_argument when unknown or fixed.
   void grasp(const std::string& name);
   /// The MO goes back to the environment where it is (nothing when none).
   void release();
   /// The MO's name, "" when none.
   const std::string& held() const { return data_.held_name; }
+  /// Makes scene object `name` ride on E at its current relative pose X_EO = X_WE^-1 X_WO, as a
+  /// moving body that is not MO (e.g. the gripper stand-in while it holds or pushes another
+  /// object: under the default lists its pairs with the environment are then unwanted). An object
+  /// already riding keeps its pose on E; the MO stops being MO (none until the next grasp).
+  /// @throws std::invalid_argument when unknown or fixed.
+  void attach(const std::string& name);
+  /// The same at the given pose X_EO of the object in E (an object already riding moves to it).
+  /// @throws std::invalid_argument as attach(name), or on a non-finite pose.
+  void attach(const std::string& name, const Pose& X_EO);
+  /// A riding object (or the MO) goes back to the environment where it is now; nothing for an
+  /// object in the environment. @throws std::invalid_argument when not a scene object.
+  void detach(const std::string& name);
+  /// Moves an environment object to X_WO (a sensed pose; fixed objects too).
+  /// @throws std::invalid_argument when not a scene object, when it rides on E (detach it
+  /// first) or on a non-finite pose.
+  void move_object(const std::string& name, const Pose& X_WO);
 
   // ---- monitored pairs (§5.6) ----
   /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). A pair
