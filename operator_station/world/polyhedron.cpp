@@ -3,6 +3,7 @@
 #include "common/geometry/mesh_file.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -123,6 +124,252 @@ std::vector<std::vector<int>> merge_coplanar(const std::vector<Vector3>& v,
   return result;
 }
 
+// The hull's starting tetrahedron from extreme points: the lowest x, the farthest from it, the
+// farthest from their line, the farthest from their plane. @throws PolyhedronError when the
+// points are collinear or coplanar (within tol).
+std::array<int, 4> initial_tetrahedron(const std::vector<Vector3>& points, double tol) {
+  const std::size_t n = points.size();
+  int i0 = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (points[i].x() < points[i0].x()) i0 = static_cast<int>(i);
+  }
+  int i1 = -1;
+  double best = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = (points[i] - points[i0]).squaredNorm();
+    if (d > best) best = d, i1 = static_cast<int>(i);
+  }
+  const Vector3 axis = (points[i1] - points[i0]).normalized();
+  int i2 = -1;
+  best = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector3 r = points[i] - points[i0];
+    const double d = (r - axis * axis.dot(r)).norm();
+    if (d > best) best = d, i2 = static_cast<int>(i);
+  }
+  if (best <= tol) throw PolyhedronError("the vertices are collinear: no volume");
+  const Vector3 pn = (points[i1] - points[i0]).cross(points[i2] - points[i0]).normalized();
+  int i3 = -1;
+  best = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = std::abs(pn.dot(points[i] - points[i0]));
+    if (d > best) best = d, i3 = static_cast<int>(i);
+  }
+  if (best <= tol) throw PolyhedronError("the vertices are coplanar: no volume");
+  return {i0, i1, i2, i3};
+}
+
+// The incremental convex hull's triangles (outward normals, dead once a point sees them) with
+// the half-edge map of the live ones.
+struct HullTriangles {
+  struct Tri {
+    int a, b, c;
+    Vector3 n;
+    double off;
+    bool alive;
+  };
+  const std::vector<Vector3>& points;
+  double tol;
+  std::vector<Tri> tris;
+  std::unordered_map<std::uint64_t, int> half;
+  std::vector<int> visible;
+  std::vector<std::pair<int, int>> horizon;
+
+  HullTriangles(const std::vector<Vector3>& p, double tolerance) : points(p), tol(tolerance) {}
+
+  void add(int a, int b, int c) {
+    Vector3 nn = (points[b] - points[a]).cross(points[c] - points[a]);
+    nn.normalize();
+    tris.push_back({a, b, c, nn, nn.dot(points[a]), true});
+    const int id = static_cast<int>(tris.size()) - 1;
+    half[key(a, b)] = id;
+    half[key(b, c)] = id;
+    half[key(c, a)] = id;
+  }
+  // The tetrahedron's four faces, each oriented away from its centroid.
+  void start(const std::array<int, 4>& t) {
+    const Vector3 centroid = (points[t[0]] + points[t[1]] + points[t[2]] + points[t[3]]) / 4.0;
+    const int quad[4][3] = {{t[0], t[1], t[2]}, {t[0], t[3], t[1]}, {t[0], t[2], t[3]}, {t[1], t[3], t[2]}};
+    for (const auto& q : quad) {
+      const Vector3 nn = (points[q[1]] - points[q[0]]).cross(points[q[2]] - points[q[0]]);
+      if (nn.dot(points[q[0]] - centroid) > 0) {
+        add(q[0], q[1], q[2]);
+      } else {
+        add(q[0], q[2], q[1]);
+      }
+    }
+  }
+  // Adds point pi when it lies outside (by more than tol): the triangles it sees die, their
+  // horizon is joined to it.
+  void insert(int pi) {
+    const Vector3& p = points[static_cast<std::size_t>(pi)];
+    visible.clear();
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      if (tris[t].alive && tris[t].n.dot(p) - tris[t].off > tol) visible.push_back(static_cast<int>(t));
+    }
+    if (visible.empty()) return;
+    for (int t : visible) tris[t].alive = false;
+    horizon.clear();
+    for (int t : visible) {
+      const int e[3][2] = {{tris[t].a, tris[t].b}, {tris[t].b, tris[t].c}, {tris[t].c, tris[t].a}};
+      for (const auto& ab : e) {
+        const auto it = half.find(key(ab[1], ab[0]));
+        if (it != half.end() && tris[it->second].alive) horizon.emplace_back(ab[0], ab[1]);
+      }
+    }
+    for (int t : visible) {
+      half.erase(key(tris[t].a, tris[t].b));
+      half.erase(key(tris[t].b, tris[t].c));
+      half.erase(key(tris[t].c, tris[t].a));
+    }
+    for (const auto& ab : horizon) add(ab.first, ab.second, pi);
+  }
+  // How far p lies outside the hull (negative inside).
+  double outside(const Vector3& p) const {
+    double out = -std::numeric_limits<double>::infinity();
+    for (const auto& t : tris) {
+      if (t.alive) out = std::max(out, t.n.dot(p) - t.off);
+    }
+    return out;
+  }
+};
+
+// Every face's unit normal, after checking it: indices in range, no repeated vertex, an area
+// above tol per metre of perimeter, planar within 10 tol. @throws PolyhedronError naming the face.
+std::vector<Vector3> face_normals(const std::vector<Vector3>& vertices,
+                                  const std::vector<std::vector<int>>& loops, double tol) {
+  const int nv = static_cast<int>(vertices.size());
+  std::vector<Vector3> normals;
+  for (std::size_t f = 0; f < loops.size(); ++f) {
+    const auto& loop = loops[f];
+    const std::string face = "face " + std::to_string(f);
+    if (loop.size() < 3) throw PolyhedronError(face + " has fewer than 3 vertices");
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      if (loop[i] < 0 || loop[i] >= nv) {
+        throw PolyhedronError(face + " refers to vertex " + std::to_string(loop[i]) +
+                              " but there are " + std::to_string(nv) + " vertices");
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if (loop[i] == loop[j]) {
+          throw PolyhedronError(face + " repeats vertex " + std::to_string(loop[i]) +
+                                " (degenerate face)");
+        }
+      }
+    }
+    const Vector3 nn = newell(vertices, loop);
+    double perimeter = 0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      perimeter += (vertices[loop[(i + 1) % loop.size()]] - vertices[loop[i]]).norm();
+    }
+    const double area = nn.norm() / 2.0;
+    if (area <= tol * perimeter) {
+      throw PolyhedronError(face + " is degenerate (area " + std::to_string(area) +
+                            " m^2: its vertices are collinear or coincide)");
+    }
+    const Vector3 unit = nn.normalized();
+    for (int idx : loop) {
+      const double off = unit.dot(vertices[idx] - vertices[loop[0]]);
+      if (std::abs(off) > 10 * tol) {
+        throw PolyhedronError(face + " is not planar (vertex " + std::to_string(idx) + " is " +
+                              std::to_string(off) + " m off its plane)");
+      }
+    }
+    normals.push_back(unit);
+  }
+  return normals;
+}
+
+// A closed, consistently oriented 2-manifold: every directed edge in one face, its reverse in
+// another, one fan of faces around each vertex. @throws PolyhedronError naming the edge or vertex.
+void check_closed_manifold(const std::vector<Vector3>& vertices, const std::vector<std::vector<int>>& loops) {
+  const int nv = static_cast<int>(vertices.size());
+  std::unordered_map<std::uint64_t, int> half;
+  for (std::size_t f = 0; f < loops.size(); ++f) {
+    const auto& loop = loops[f];
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      const auto ins = half.emplace(key(a, b), static_cast<int>(f));
+      if (!ins.second) {
+        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
+                              " is used in the same direction by faces " +
+                              std::to_string(ins.first->second) + " and " + std::to_string(f) +
+                              ": non-manifold mesh or inconsistent face orientation");
+      }
+    }
+  }
+  std::vector<std::vector<int>> outgoing(nv);
+  for (std::size_t f = 0; f < loops.size(); ++f) {
+    const auto& loop = loops[f];
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      if (!half.count(key(b, a))) {
+        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
+                              " belongs to one face only (face " + std::to_string(f) +
+                              "): the mesh is not closed");
+      }
+      outgoing[a].push_back(b);
+    }
+  }
+  // One fan per vertex: walk around v through (v,b) -> face -> previous vertex a -> (v,a).
+  auto prev_in_face = [&](int f, int vtx) {
+    const auto& loop = loops[f];
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      if (loop[i] == vtx) return loop[(i + loop.size() - 1) % loop.size()];
+    }
+    return -1;
+  };
+  for (int vtx = 0; vtx < nv; ++vtx) {
+    if (outgoing[vtx].empty()) continue;
+    std::size_t count = 0;
+    int b = outgoing[vtx][0];
+    do {
+      const int f = half.at(key(vtx, b));
+      b = prev_in_face(f, vtx);
+      ++count;
+    } while (b != outgoing[vtx][0] && count <= outgoing[vtx].size());
+    if (count != outgoing[vtx].size()) {
+      throw PolyhedronError("vertex " + std::to_string(vtx) + " " + fmt_vec(vertices[vtx]) +
+                            " is non-manifold (its faces form more than one fan)");
+    }
+  }
+}
+
+// Signed volume enclosed by the loops (positive for outward normals).
+double signed_volume(const std::vector<Vector3>& vertices, const std::vector<std::vector<int>>& loops) {
+  double volume = 0;
+  for (const auto& loop : loops) {
+    for (std::size_t i = 1; i + 1 < loop.size(); ++i) {
+      volume += vertices[loop[0]].dot(vertices[loop[i]].cross(vertices[loop[i + 1]])) / 6.0;
+    }
+  }
+  return volume;
+}
+
+// Drops vertices that lie on a straight edge (exactly two neighbours, collinear within 10 tol).
+void drop_straight_edge_vertices(const std::vector<Vector3>& vertices, std::vector<std::vector<int>>& loops,
+                                 double tol) {
+  const int nv = static_cast<int>(vertices.size());
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::vector<int>> nbrs(nv);
+    for (const auto& loop : loops) {
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const int a = loop[i], b = loop[(i + 1) % loop.size()];
+        if (std::find(nbrs[a].begin(), nbrs[a].end(), b) == nbrs[a].end()) nbrs[a].push_back(b);
+        if (std::find(nbrs[b].begin(), nbrs[b].end(), a) == nbrs[b].end()) nbrs[b].push_back(a);
+      }
+    }
+    for (int vtx = 0; vtx < nv && !changed; ++vtx) {
+      if (nbrs[vtx].size() != 2) continue;
+      const Vector3 d = (vertices[nbrs[vtx][1]] - vertices[nbrs[vtx][0]]).normalized();
+      const Vector3 r = vertices[vtx] - vertices[nbrs[vtx][0]];
+      if ((r - d * d.dot(r)).norm() > 10 * tol) continue;
+      for (auto& loop : loops) loop.erase(std::remove(loop.begin(), loop.end(), vtx), loop.end());
+      changed = true;
+    }
+  }
+}
+
 }  // namespace
 
 const char* to_string(Convexity c) {
@@ -174,98 +421,19 @@ Polyhedron Polyhedron::convex_hull(const std::vector<Vector3>& points, bool requ
   const double tol = std::max(options.relative_tolerance * diag, 1e-15);
   if (diag <= 0.0) throw PolyhedronError("all vertices coincide");
 
-  // Initial tetrahedron from extreme points.
-  int i0 = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    if (points[i].x() < points[i0].x()) i0 = static_cast<int>(i);
-  }
-  int i1 = -1;
-  double best = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = (points[i] - points[i0]).squaredNorm();
-    if (d > best) best = d, i1 = static_cast<int>(i);
-  }
-  const Vector3 axis = (points[i1] - points[i0]).normalized();
-  int i2 = -1;
-  best = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vector3 r = points[i] - points[i0];
-    const double d = (r - axis * axis.dot(r)).norm();
-    if (d > best) best = d, i2 = static_cast<int>(i);
-  }
-  if (best <= tol) throw PolyhedronError("the vertices are collinear: no volume");
-  const Vector3 pn = (points[i1] - points[i0]).cross(points[i2] - points[i0]).normalized();
-  int i3 = -1;
-  best = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = std::abs(pn.dot(points[i] - points[i0]));
-    if (d > best) best = d, i3 = static_cast<int>(i);
-  }
-  if (best <= tol) throw PolyhedronError("the vertices are coplanar: no volume");
-
-  struct Tri {
-    int a, b, c;
-    Vector3 n;
-    double off;
-    bool alive;
-  };
-  std::vector<Tri> tris;
-  std::unordered_map<std::uint64_t, int> half;
-  auto add = [&](int a, int b, int c) {
-    Vector3 nn = (points[b] - points[a]).cross(points[c] - points[a]);
-    nn.normalize();
-    tris.push_back({a, b, c, nn, nn.dot(points[a]), true});
-    const int id = static_cast<int>(tris.size()) - 1;
-    half[key(a, b)] = id;
-    half[key(b, c)] = id;
-    half[key(c, a)] = id;
-  };
-  {
-    const Vector3 centroid = (points[i0] + points[i1] + points[i2] + points[i3]) / 4.0;
-    const int quad[4][3] = {{i0, i1, i2}, {i0, i3, i1}, {i0, i2, i3}, {i1, i3, i2}};
-    for (const auto& q : quad) {
-      const Vector3 nn = (points[q[1]] - points[q[0]]).cross(points[q[2]] - points[q[0]]);
-      if (nn.dot(points[q[0]] - centroid) > 0) {
-        add(q[0], q[1], q[2]);
-      } else {
-        add(q[0], q[2], q[1]);
-      }
-    }
-  }
+  const std::array<int, 4> tetra = initial_tetrahedron(points, tol);
+  HullTriangles hull(points, tol);
+  hull.start(tetra);
   std::vector<char> used(n, 0);
-  used[i0] = used[i1] = used[i2] = used[i3] = 1;
-  std::vector<int> visible;
-  std::vector<std::pair<int, int>> horizon;
+  for (int i : tetra) used[static_cast<std::size_t>(i)] = 1;
   for (std::size_t pi = 0; pi < n; ++pi) {
-    if (used[pi]) continue;
-    const Vector3& p = points[pi];
-    visible.clear();
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      if (tris[t].alive && tris[t].n.dot(p) - tris[t].off > tol) visible.push_back(static_cast<int>(t));
-    }
-    if (visible.empty()) continue;
-    for (int t : visible) tris[t].alive = false;
-    horizon.clear();
-    for (int t : visible) {
-      const int e[3][2] = {{tris[t].a, tris[t].b}, {tris[t].b, tris[t].c}, {tris[t].c, tris[t].a}};
-      for (const auto& ab : e) {
-        const auto it = half.find(key(ab[1], ab[0]));
-        if (it != half.end() && tris[it->second].alive) horizon.emplace_back(ab[0], ab[1]);
-      }
-    }
-    for (int t : visible) {
-      half.erase(key(tris[t].a, tris[t].b));
-      half.erase(key(tris[t].b, tris[t].c));
-      half.erase(key(tris[t].c, tris[t].a));
-    }
-    for (const auto& ab : horizon) add(ab.first, ab.second, static_cast<int>(pi));
-    used[pi] = 1;
+    if (!used[pi]) hull.insert(static_cast<int>(pi));
   }
   // Hull vertices and faces, compactly re-indexed.
   std::vector<int> remap(n, -1);
   std::vector<Vector3> hv;
   std::vector<std::vector<int>> loops;
-  for (const auto& t : tris) {
+  for (const auto& t : hull.tris) {
     if (!t.alive) continue;
     std::vector<int> loop;
     for (int idx : {t.a, t.b, t.c}) {
@@ -280,10 +448,7 @@ Polyhedron Polyhedron::convex_hull(const std::vector<Vector3>& points, bool requ
   if (require_all_vertices) {
     for (std::size_t i = 0; i < n; ++i) {
       if (remap[i] >= 0) continue;
-      double outside = -std::numeric_limits<double>::infinity();
-      for (const auto& t : tris) {
-        if (t.alive) outside = std::max(outside, t.n.dot(points[i]) - t.off);
-      }
+      const double outside = hull.outside(points[i]);
       if (outside < -tol) {
         throw PolyhedronError("vertex " + std::to_string(i) + " " + fmt_vec(points[i]) +
                               " lies inside the hull of the others (by " +
@@ -312,99 +477,9 @@ Polyhedron Polyhedron::from_mesh(const std::vector<Vector3>& vertices,
   }
   const double diag = bbox_diagonal(vertices);
   const double tol = std::max(options.relative_tolerance * diag, 1e-15);
-  std::vector<Vector3> normals;
-  for (std::size_t f = 0; f < loops_in.size(); ++f) {
-    const auto& loop = loops_in[f];
-    const std::string face = "face " + std::to_string(f);
-    if (loop.size() < 3) throw PolyhedronError(face + " has fewer than 3 vertices");
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (loop[i] < 0 || loop[i] >= nv) {
-        throw PolyhedronError(face + " refers to vertex " + std::to_string(loop[i]) +
-                              " but there are " + std::to_string(nv) + " vertices");
-      }
-      for (std::size_t j = 0; j < i; ++j) {
-        if (loop[i] == loop[j]) {
-          throw PolyhedronError(face + " repeats vertex " + std::to_string(loop[i]) +
-                                " (degenerate face)");
-        }
-      }
-    }
-    const Vector3 nn = newell(vertices, loop);
-    double perimeter = 0;
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      perimeter += (vertices[loop[(i + 1) % loop.size()]] - vertices[loop[i]]).norm();
-    }
-    const double area = nn.norm() / 2.0;
-    if (area <= tol * perimeter) {
-      throw PolyhedronError(face + " is degenerate (area " + std::to_string(area) +
-                            " m^2: its vertices are collinear or coincide)");
-    }
-    const Vector3 unit = nn.normalized();
-    for (int idx : loop) {
-      const double off = unit.dot(vertices[idx] - vertices[loop[0]]);
-      if (std::abs(off) > 10 * tol) {
-        throw PolyhedronError(face + " is not planar (vertex " + std::to_string(idx) + " is " +
-                              std::to_string(off) + " m off its plane)");
-      }
-    }
-    normals.push_back(unit);
-  }
-  // Closed, consistently oriented 2-manifold.
-  std::unordered_map<std::uint64_t, int> half;
-  for (std::size_t f = 0; f < loops_in.size(); ++f) {
-    const auto& loop = loops_in[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      const auto ins = half.emplace(key(a, b), static_cast<int>(f));
-      if (!ins.second) {
-        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
-                              " is used in the same direction by faces " +
-                              std::to_string(ins.first->second) + " and " + std::to_string(f) +
-                              ": non-manifold mesh or inconsistent face orientation");
-      }
-    }
-  }
-  std::vector<std::vector<int>> outgoing(nv);
-  for (std::size_t f = 0; f < loops_in.size(); ++f) {
-    const auto& loop = loops_in[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      if (!half.count(key(b, a))) {
-        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
-                              " belongs to one face only (face " + std::to_string(f) +
-                              "): the mesh is not closed");
-      }
-      outgoing[a].push_back(b);
-    }
-  }
-  // One fan per vertex: walk around v through (v,b) -> face -> previous vertex a -> (v,a).
-  auto prev_in_face = [&](int f, int vtx) {
-    const auto& loop = loops_in[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (loop[i] == vtx) return loop[(i + loop.size() - 1) % loop.size()];
-    }
-    return -1;
-  };
-  for (int vtx = 0; vtx < nv; ++vtx) {
-    if (outgoing[vtx].empty()) continue;
-    std::size_t count = 0;
-    int b = outgoing[vtx][0];
-    do {
-      const int f = half.at(key(vtx, b));
-      b = prev_in_face(f, vtx);
-      ++count;
-    } while (b != outgoing[vtx][0] && count <= outgoing[vtx].size());
-    if (count != outgoing[vtx].size()) {
-      throw PolyhedronError("vertex " + std::to_string(vtx) + " " + fmt_vec(vertices[vtx]) +
-                            " is non-manifold (its faces form more than one fan)");
-    }
-  }
-  double volume = 0;
-  for (const auto& loop : loops_in) {
-    for (std::size_t i = 1; i + 1 < loop.size(); ++i) {
-      volume += vertices[loop[0]].dot(vertices[loop[i]].cross(vertices[loop[i + 1]])) / 6.0;
-    }
-  }
+  const std::vector<Vector3> normals = face_normals(vertices, loops_in, tol);
+  check_closed_manifold(vertices, loops_in);
+  const double volume = signed_volume(vertices, loops_in);
   if (volume < -tol * diag * diag) {
     throw PolyhedronError("face normals point inward (signed volume " + std::to_string(volume) +
                           " m^3); list each face counter-clockwise seen from outside");
@@ -413,27 +488,7 @@ Polyhedron Polyhedron::from_mesh(const std::vector<Vector3>& vertices,
 
   std::vector<std::vector<int>> loops =
       options.merge_coplanar ? merge_coplanar(vertices, loops_in, normals, 10 * tol) : loops_in;
-
-  // Drop vertices that lie on a straight edge (exactly two neighbours, collinear).
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::vector<std::vector<int>> nbrs(nv);
-    for (const auto& loop : loops) {
-      for (std::size_t i = 0; i < loop.size(); ++i) {
-        const int a = loop[i], b = loop[(i + 1) % loop.size()];
-        if (std::find(nbrs[a].begin(), nbrs[a].end(), b) == nbrs[a].end()) nbrs[a].push_back(b);
-        if (std::find(nbrs[b].begin(), nbrs[b].end(), a) == nbrs[b].end()) nbrs[b].push_back(a);
-      }
-    }
-    for (int vtx = 0; vtx < nv && !changed; ++vtx) {
-      if (nbrs[vtx].size() != 2) continue;
-      const Vector3 d = (vertices[nbrs[vtx][1]] - vertices[nbrs[vtx][0]]).normalized();
-      const Vector3 r = vertices[vtx] - vertices[nbrs[vtx][0]];
-      if ((r - d * d.dot(r)).norm() > 10 * tol) continue;
-      for (auto& loop : loops) loop.erase(std::remove(loop.begin(), loop.end(), vtx), loop.end());
-      changed = true;
-    }
-  }
+  drop_straight_edge_vertices(vertices, loops, tol);
 
   Polyhedron P;
   std::vector<int> remap(nv, -1);
