@@ -165,6 +165,13 @@ class Motions {
   int i_ = 0;
 };
 
+// The live session's grasp of a block: the tool, MO until then, rides on E as a plain body.
+void hold_block(Site& s) {
+  s.w.grasp("tool");
+  s.w.attach("tool");
+  s.w.grasp("block");
+}
+
 // Steps w n times (warming its caches) with seed `seed`.
 void run(Site& s, unsigned seed, int n) {
   Motions m(seed);
@@ -247,9 +254,7 @@ TEST(WorldConfiguration, MovingEnvironmentObjectsLeavesTheWorldAsARebuiltOne) {
 
 TEST(WorldConfiguration, AHeldBlockPushingTheCrateWithOtherListsLeavesTheWorldAsARebuiltOne) {
   Site s;
-  s.w.grasp("tool");
-  s.w.attach("tool");
-  s.w.grasp("block");
+  hold_block(s);
   run(s, 10, 100);
   // The crate is pushed by the block (§6.4): both ride on E with wanted contacts, the tool and
   // the link must keep clear.
@@ -273,9 +278,7 @@ TEST(WorldConfiguration, AHeldBlockPushingTheCrateWithOtherListsLeavesTheWorldAs
 
 TEST(WorldConfiguration, SeparatingAfterAnEnvironmentUpdateIntoTheHeldBlockMatchesARebuiltWorld) {
   Site s;
-  s.w.grasp("tool");
-  s.w.attach("tool");
-  s.w.grasp("block");
+  hold_block(s);
   run(s, 13, 100);
   // The table sensed 0.5 mm higher than the model had it: into the block, wherever it rests
   // (the link lifted clear first: separate() moves E only).
