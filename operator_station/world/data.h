@@ -7,7 +7,7 @@
 //
 // A configuration change (a body attached, detached or moved, other lists) marks the pairs out of
 // date: the next step rebuilds them and starts the broad phase, warm starts and scratch afresh,
-// exactly as a new World's first step does (World::attach explains why).
+// exactly as a new World's first step does (world.h: why).
 
 #include "operator_station/world/detail/broad_phase.h"
 #include "operator_station/world/detail/pairs.h"

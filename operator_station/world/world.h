@@ -32,7 +32,9 @@
 //
 // Each change leaves the World exactly as a new World built in that configuration (same scene
 // order, the objects where they now are, the same riders, MO and lists) would be: the next step
-// evaluates every pair afresh, and every step result is the same bit for bit.
+// rebuilds the monitored pairs and evaluates every one afresh (parked bounds and heap keys belong
+// to the old configuration; one full evaluation costs what a new World's first step costs), and
+// every step result is then the same bit for bit (tests/world/world_configuration_test.cpp).
 
 #include "common/geometry/displacement.h"
 #include "operator_station/world/data.h"
