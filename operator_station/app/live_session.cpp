@@ -154,7 +154,7 @@ LiveSession::LiveSession(const scenario::Scenario& scenario, LiveSessionConfig c
   rebuild_world(initial_X_WE(scenario), true);
 }
 
-void LiveSession::rebuild_world(const geometry::Pose& X_WE, bool at_start) {
+void LiveSession::rebuild_world(geometry::Pose X_WE, bool at_start) {
   // What rides on E as MO: the pushed object while pushing (§6.4: rigidly attached), else the
   // grasped one, else the tool itself. A grasped object that pushes rides on E as well.
   const std::string& attached = !pushed_.empty() ? pushed_ : held_;

@@ -139,7 +139,8 @@ class LiveSession {
   /// The seq the next submitted command will get.
   std::uint64_t next_seq() const;
   void submit(cmdgen::GeneratedStream stream, double now_s);
-  void rebuild_world(const geometry::Pose& X_WE, bool at_start = false);
+  // X_WE by value: callers pass world_->X_WE(), which the rebuild destroys.
+  void rebuild_world(geometry::Pose X_WE, bool at_start = false);
   /// The arm at the World's E, in the current model, holding what the session holds. At the start
   /// a failure throws; later (a rollback to a pose the arm cannot take) it is logged and the arm
   /// checks stay off until the next rebuild.
