@@ -44,12 +44,17 @@ world::Object tool_object(double opening_m, const Pose& X_WE) {
 
 VirtualSite::VirtualSite(world::Scene scene, const robot::RobotModel& robot, const robot::Joints& q0,
                          const SiteParams& params, const Pose& X_WE0)
-    : params_(params), scene_(std::move(scene)), robot_(robot), q_arm_(q0) {
+    : params_(std::move(params)), scene_(std::move(scene)), robot_(robot), q_arm_(q0) {
   if (scene_.find(kToolName) != nullptr) {
     throw std::invalid_argument(std::string("scene object name '") + kToolName +
                                 "' is reserved for the station's tool");
   }
-  rebuild(X_WE0, true);
+  world::Scene with_tool = scene_;
+  with_tool.objects.push_back(tool_object(params_.gripper_opening_m, X_WE0));
+  X_ET_tool_ = tool_object(params_.gripper_opening_m, Pose::Identity()).X_WO;
+  world_ = std::make_unique<world::World>(std::move(with_tool), params_.world, X_WE0);
+  world_->grasp(kToolName);
+  settle(true);
 }
 
 VirtualSite::~VirtualSite() = default;
@@ -63,58 +68,74 @@ void VirtualSite::observe(master::Observation& out) const {
   master::observe(*world_, loop_->last_world(), loop_->modes().mode(), out);
 }
 
-void VirtualSite::rebuild(Pose X_WE, bool at_start) {
+void VirtualSite::place_staged() {
+  // Objects on E move with it: their sensed poses are stale by the time they are applied.
+  for (const auto& [name, X_WO] : staged_) {
+    if (name != pushed_ && name != grip_.object) set_model_pose(name, X_WO);
+  }
+  staged_.clear();
+}
+
+void VirtualSite::set_model_pose(const std::string& object, const Pose& X_WO) {
+  for (auto& o : scene_.objects) {
+    if (o.name == object) o.X_WO = X_WO;
+  }
+}
+
+void VirtualSite::configure() {
   // What rides on E as MO: the pushed object while pushing (§6.4: rigidly attached), else the
-  // grasped one, else the tool itself. A grasped object that pushes rides on E as well.
+  // grasped one, else the tool itself; a grasped object that pushes rides on E as well. Every
+  // other object is in the environment at its model pose. The poses on E are composed as a World
+  // built afresh at E would compose them (placed in W, then taken relative to E), so a change of
+  // configuration gives that World's numbers to the last bit.
+  const Pose X_WE = world_->X_WE();
+  const auto on_E = [&](const Pose& X_EO) { return Pose(X_WE.inverse() * Pose(X_WE * X_EO)); };
   const std::string& attached = !pushed_.empty() ? pushed_ : grip_.object;
-  const Pose& X_EO_attached = !pushed_.empty() ? X_EO_pushed_ : grip_.X_EO;
   const bool held_rides = !pushed_.empty() && !grip_.object.empty();
-  for (auto it = staged_.begin(); it != staged_.end(); it = staged_.erase(it)) {
-    if (it->first == attached || it->first == grip_.object) continue;  // they move with E
-    for (auto& o : scene_.objects) {
-      if (o.name == it->first) o.X_WO = it->second;
-    }
+  world_->attach(kToolName, on_E(X_ET_tool_));  // the tool first: nothing is MO meanwhile
+  for (const auto& o : scene_.objects) {
+    if (o.name == attached || (held_rides && o.name == grip_.object)) continue;
+    world_->detach(o.name);
+    world_->move_object(o.name, o.X_WO);
   }
-  world::Scene scene = scene_;
-  const world::Object tool = tool_object(params_.gripper_opening_m, X_WE);
-  if (attached.empty()) scene.objects.push_back(tool);
-  std::vector<world::Polyhedron> held_pieces;
-  if (held_rides) {
-    for (auto it = scene.objects.begin(); it != scene.objects.end(); ++it) {
-      if (it->name == grip_.object) {
-        held_pieces = it->pieces;
-        scene.objects.erase(it);
-        break;
-      }
-    }
-  }
-  for (auto& o : scene.objects) {
-    if (o.name == attached) o.X_WO = X_WE * X_EO_attached;
-  }
-  loop_.reset();  // it refers to the old world
-  world_ = std::make_unique<world::World>(std::move(scene), params_.world, X_WE);
   if (attached.empty()) {
     world_->grasp(kToolName);
   } else {
-    // The fingers ride on E by the attached object; they must not touch the environment
-    // (default monitoring: unwanted), the attached object's contacts are the wanted ones.
-    world_->add_moving_body(kToolName, world::World::kEndEffector, X_WE.inverse() * tool.X_WO, tool.pieces);
+    world_->attach(attached, on_E(!pushed_.empty() ? X_EO_pushed_ : grip_.X_EO));
     world_->grasp(attached);
   }
   if (held_rides) {
-    // The grasped object pushes: it rides on E too, and its contacts are wanted like the
-    // pushed object's; only the fingers must keep clear.
-    world_->add_moving_body(grip_.object, world::World::kEndEffector, grip_.X_EO, held_pieces);
-    std::vector<world::NamePair> wanted, unwanted;
-    for (std::size_t b = 0; b < world_->body_count(); ++b) {
-      const std::string& name = world_->body_name(static_cast<int>(b));
-      if (name == attached || name == grip_.object || name == kToolName) continue;
-      wanted.emplace_back(attached, name);
-      wanted.emplace_back(grip_.object, name);
-      unwanted.emplace_back(kToolName, name);
-    }
-    world_->set_monitoring(wanted, unwanted);
+    world_->attach(grip_.object, grip_.X_EO);
+    monitor_held_pusher();
+  } else {
+    restore_monitoring();
   }
+  settle(false);
+}
+
+void VirtualSite::restore_monitoring() {
+  if (scene_.wanted.empty() && scene_.unwanted.empty()) {
+    world_->use_default_monitoring();
+  } else {
+    world_->set_monitoring(scene_.wanted, scene_.unwanted);
+  }
+}
+
+void VirtualSite::monitor_held_pusher() {
+  // The grasped object pushes: it rides on E beside the pushed one (MO), and its contacts are
+  // wanted like the pushed object's; only the fingers must keep clear.
+  std::vector<world::NamePair> wanted, unwanted;
+  for (std::size_t b = 0; b < world_->body_count(); ++b) {
+    const std::string& name = world_->body_name(static_cast<int>(b));
+    if (name == pushed_ || name == grip_.object || name == kToolName) continue;
+    wanted.emplace_back(pushed_, name);
+    wanted.emplace_back(grip_.object, name);
+    unwanted.emplace_back(kToolName, name);
+  }
+  world_->set_monitoring(wanted, unwanted);
+}
+
+void VirtualSite::settle(bool at_start) {
   // Sensed poses (a rollback, an object attached where it rests) touch or overlap their
   // supports by micrometres, and a world step cannot stop a pair that starts overlapped from
   // going deeper: move out to epsilon first, where those pairs are contacts.
@@ -192,16 +213,16 @@ VirtualSite::CycleResult VirtualSite::cycle(const master::HandleSample& handle) 
 
 void VirtualSite::begin_push() {
   // The station loop could not attach the pushed object (the World holds the tool or a grasped
-  // object): rebuild with it attached, the tool (and a grasped pusher) riding on E, and carry
-  // the push state over.
+  // object): it becomes MO, the tool (and a grasped pusher) ride on E beside it, and the push
+  // state carries over to the new loop.
   const filter::PushState push = loop_->modes().push();
   if (!push.active || push.pushed_object < 0) return;
   const std::string name = world_->body_name(push.pushed_object);
-  const Pose X_WE = world_->X_WE();
   pushed_ = name;
-  X_EO_pushed_ = X_WE.inverse() * world_->body_pose(push.pushed_object);
+  X_EO_pushed_ = world_->X_WE().inverse() * world_->body_pose(push.pushed_object);
   push_state_ = push;
-  rebuild(X_WE);
+  place_staged();
+  configure();
   log::debug("pushing '{}' (attached to E): {} contacts", name, world_->evaluate().contacts.size());
 }
 
@@ -209,13 +230,11 @@ void VirtualSite::end_push() {
   // The station loop released the pushed object on a decisive pull (before that cycle's
   // motion): it stays where the World left it.
   const int b = world_->find_body(pushed_);
-  const Pose X_WO = b >= 0 ? world_->body_pose(b) : world_->X_WE() * X_EO_pushed_;
-  for (auto& o : scene_.objects) {
-    if (o.name == pushed_) o.X_WO = X_WO;
-  }
+  set_model_pose(pushed_, b >= 0 ? world_->body_pose(b) : world_->X_WE() * X_EO_pushed_);
   log::debug("pushing '{}' ended", pushed_);
   pushed_.clear();
-  rebuild(world_->X_WE());
+  place_staged();
+  configure();
 }
 
 void VirtualSite::select_mode(filter::Mode mode) { loop_->modes().select(mode); }
@@ -225,30 +244,36 @@ void VirtualSite::grasp(const std::string& object) {
   if (b < 0) throw std::logic_error("grasp of '" + object + "', which is not in the virtual world");
   grip_.object = object;
   grip_.X_EO = world_->X_WE().inverse() * world_->body_pose(b);
-  rebuild(world_->X_WE());
+  place_staged();
+  configure();
 }
 
 bool VirtualSite::release() {
   if (grip_.object.empty()) return false;
-  const Pose X_WO = world_->X_WE() * grip_.X_EO;
-  for (auto& o : scene_.objects) {
-    if (o.name == grip_.object) o.X_WO = X_WO;
-  }
+  set_model_pose(grip_.object, world_->X_WE() * grip_.X_EO);
   grip_ = Grip{};
-  rebuild(world_->X_WE());
+  place_staged();
+  configure();
   return true;
 }
 
 void VirtualSite::stage(const std::string& object, const Pose& X_WO) { staged_[object] = X_WO; }
 void VirtualSite::unstage(const std::string& object) { staged_.erase(object); }
-void VirtualSite::apply_staged() { rebuild(world_->X_WE()); }
+
+void VirtualSite::apply_staged() {
+  place_staged();
+  configure();
+}
 
 bool VirtualSite::in_contact() { return !world_->evaluate().contacts.empty(); }
 
 void VirtualSite::roll_back(const Pose& X_WE, const Grip& grip) {
   grip_ = grip;
   pushed_.clear();  // the push restarts from its approach (the object at its sensed pose)
-  rebuild(X_WE);    // which also moves the tool out of any penetration the sensed poses leave
+  place_staged();
+  world_->attach(kToolName);  // so that what is MO now does not ride to X_WE
+  world_->set_frame_pose(world::World::kEndEffector, X_WE);
+  configure();  // which also moves the tool out of any penetration the sensed poses leave
 }
 
 }  // namespace teleprog::session

@@ -16,8 +16,12 @@
 // (apply_staged, or any grasp, release, push or rollback), never under an ongoing contact of MO:
 // the caller applies them when the last cycle touched nothing.
 //
-// Every change of the model moves MO out of any penetration sensed poses leave (World::separate)
-// and puts the arm at E again. A plain object over injected time: no clock, thread or I/O.
+// The World is built once (the model and the tool); grasp, release, push and sensed poses change
+// its configuration in place (World::attach, detach, grasp, release, move_object). Every change
+// moves MO out of any penetration sensed poses leave (World::separate), puts the arm at E again
+// and starts a new kinesthetic loop on the World (the loop's filters and mode controller start
+// afresh, as they do for a new contact configuration). A plain object over injected time: no
+// clock, thread or I/O.
 //
 // Frames: W world, E the commanded end effector (DH frame 6 of the PUMA, the flange's frame;
 // X_6E = I), O an object. Units SI.
@@ -113,7 +117,17 @@ class VirtualSite {
   void observe(master::Observation& out) const;
 
  private:
-  void rebuild(geometry::Pose X_WE, bool at_start = false);  // by value: the old World it may point into goes
+  /// Takes the staged poses of the objects not on E into the model (configure() applies them).
+  void place_staged();
+  /// Puts the World in the configuration of grip_ and pushed_ (see the .cpp), then settle().
+  void configure();
+  void set_model_pose(const std::string& object, const geometry::Pose& X_WO);
+  /// The scene's collision lists, or the World's defaults when it gives none.
+  void restore_monitoring();
+  /// Lists for a grasped object pushing another: both wanted against the rest, the tool unwanted.
+  void monitor_held_pusher();
+  /// After a change of the configuration: out of penetration, the arm at E, a loop on the World.
+  void settle(bool at_start);
   void rebuild_arm(bool at_start);
   void make_loop();
   void begin_push();
@@ -127,6 +141,7 @@ class VirtualSite {
   std::string pushed_;  // the object attached to E while pushing, "" otherwise
   geometry::Pose X_EO_pushed_ = geometry::Pose::Identity();
   filter::PushState push_state_;  // the push carried across changes of the model
+  geometry::Pose X_ET_tool_ = geometry::Pose::Identity();  // the tool on E
   std::map<std::string, geometry::Pose> staged_;  // sensed X_WO not yet applied
   std::unique_ptr<world::World> world_;
   std::unique_ptr<ArmGuard> arm_;
