@@ -107,24 +107,7 @@ void StationSession::refresh() {
   out_.stats = supervisor_.stats();
   out_.failure = failure_.value_or("");
   out_.recoveries = recoveries_;
-  record_changes();
-}
-
-void StationSession::record_changes() {
-  const auto& commands = supervisor_.commands();
-  reported_commands_.resize(commands.size(), Seen{supervisor::CommandState::kQueued, -2, -2, -2});
-  bool all_final_so_far = true;
-  for (std::size_t i = first_open_; i < commands.size(); ++i) {
-    const auto& c = commands[i];
-    Seen& seen = reported_commands_[i];
-    if (seen.state != c.state || seen.sent_s != c.sent_s || seen.started_s != c.started_s ||
-        seen.finished_s != c.finished_s) {
-      seen = Seen{c.state, c.sent_s, c.started_s, c.finished_s};
-      out_.command_changes.push_back(c);
-    }
-    all_final_so_far = all_final_so_far && supervisor::is_final(c.state);
-    if (all_final_so_far) first_open_ = i + 1;
-  }
+  changes_.collect(supervisor_.commands(), out_.command_changes);
 }
 
 void StationSession::receive(const transport::Message& message, double now_s) {
@@ -208,8 +191,7 @@ const SessionOutput& StationSession::step(const SessionInput& in) {
 
 void StationSession::run_cycle(const SessionInput& in) {
   last_step_id_ = in.step.id;
-  marks_.emplace(in.step.id, in.step);
-  grip_at_step_.emplace(in.step.id, site_.grip());  // before its events
+  rollback_.begin_cycle(in.step, site_.grip());  // before its events
   apply_events(in);
   const VirtualSite::CycleResult cycle = site_.cycle(in.op.handle);
   out_.loop = cycle.step;
@@ -284,7 +266,7 @@ void StationSession::generate(const SessionInput& in, const VirtualSite::CycleRe
       s.insert = r;
     }
   }
-  sample_steps_.emplace_back(t_loop_s_, in.step.id);
+  rollback_.sample(t_loop_s_, in.step.id);
   last_sample_s_ = t_loop_s_;
   for (auto& g : gen_.step(s)) submit(std::move(g), t_loop_s_);
 }
@@ -323,15 +305,6 @@ void StationSession::trace_contacts(double t_s, int step_id) {
              now.empty() ? " none" : now);
 }
 
-int StationSession::step_at(double t_s) const {
-  int step = 0;
-  for (const auto& [t, s] : sample_steps_) {
-    if (t > t_s + 1e-9) break;
-    step = s;
-  }
-  return step;
-}
-
 std::uint64_t StationSession::next_seq() const {
   return supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
 }
@@ -340,7 +313,7 @@ void StationSession::submit(cmdgen::GeneratedStream stream, double now_s) {
   SubmittedStream record;
   record.first_seq = next_seq();
   record.id = supervisor_.submit(stream.commands, now_s);
-  if (record.id != 0) stream_step_[record.id] = step_at(stream.t_end_s);
+  if (record.id != 0) rollback_.stream_closed(record.id, stream.t_end_s);
   record.stream = std::move(stream);
   out_.streams.push_back(std::move(record));
 }
@@ -367,8 +340,7 @@ void StationSession::roll_back_to(int step_id) {
   // E where the remote reported it, the model at the sensed poses, the hand holding what it held
   // when the step began. (The model keeps an object's pose from before its grasp, so rolling back
   // past a grasp puts it where it was; rolling back past a release puts it in the hand again.)
-  Grip grip = site_.grip();
-  if (const auto h = grip_at_step_.find(step_id); h != grip_at_step_.end()) grip = h->second;
+  const Grip grip = rollback_.grip_at(step_id).value_or(site_.grip());
   // Holding an object, the hand goes where the object was sensed: the reported flange is behind
   // the compliant wrist, whose deflection under a preload (mm at 10 N) would put the modelled
   // object into the surface it is pressed on. The whole sensed pose: the object may have turned
@@ -386,16 +358,14 @@ void StationSession::roll_back_to(int step_id) {
 
 void StationSession::finish_recovery(double now_s) {
   std::vector<transport::Message>& out = out_.uplink;
-  const auto it = stream_step_.find(error_->stream_id);
   // A failed stream the session did not send (no id known): the step before the current one.
-  int step = it != stream_step_.end() ? it->second : std::max(0, last_step_id_ - 1);
+  int step = rollback_.step_of_stream(error_->stream_id, std::max(0, last_step_id_ - 1));
   roll_back_to(step);
   site_changed_ = true;
   // A contact step cannot restart without its contact, which the remote's compliance may leave a
   // fraction of a millimetre open: restart from its fallback (the operator's last approach).
-  if (const auto m = marks_.find(step);
-      m != marks_.end() && m->second.needs_contact && m->second.fallback >= 0 && !site_.in_contact()) {
-    step = m->second.fallback;
+  if (const StepMark* m = rollback_.mark(step); m && m->needs_contact && m->fallback >= 0 && !site_.in_contact()) {
+    step = m->fallback;
     roll_back_to(step);
   }
   gen_.reset();

@@ -30,7 +30,9 @@
 // A plain step object on injected time: no clock, thread or I/O (logging aside).
 
 #include "common/robot/robot_model.h"
+#include "operator_station/session/command_changes.h"
 #include "operator_station/session/model_updates.h"
+#include "operator_station/session/rollback_points.h"
 #include "operator_station/session/session_io.h"
 #include "operator_station/session/virtual_site.h"
 #include "operator_station/supervisor/run_summary.h"
@@ -121,10 +123,8 @@ class StationSession {
   void finish_recovery(double now_s);
   void roll_back_to(int step_id);
   transport::OperatorControl environment_request(double now_s) const;
-  int step_at(double t_s) const;
   void refresh();
   void apply_staged_poses();
-  void record_changes();
 
   SessionConfig config_;
   SessionModel model_;
@@ -142,10 +142,7 @@ class StationSession {
   double task_done_s_ = -1;
   double last_sample_s_ = -1;
   int last_step_id_ = 0;
-  std::map<int, Grip> grip_at_step_;              // what the hand held when each step began
-  std::map<int, StepMark> marks_;                 // each step's mark, as first given
-  std::vector<std::pair<double, int>> sample_steps_;  // (t_s, step id) per sample
-  std::map<std::uint64_t, int> stream_step_;      // stream id -> step at its end
+  RollbackPoints rollback_;
   std::optional<supervisor::RemoteError> error_;  // the error being recovered
   double env_request_s_ = -1;                     // the unanswered request's time (-1: answered)
   int recoveries_ = 0;
@@ -154,12 +151,7 @@ class StationSession {
   SessionFigures figures_;
   bool refusing_ = false;
   std::string traced_contacts_;  // the last contacts trace_contacts logged
-  struct Seen {  // a tracked command as the last output reported it
-    supervisor::CommandState state;
-    double sent_s, started_s, finished_s;
-  };
-  std::vector<Seen> reported_commands_;
-  std::size_t first_open_ = 0;  // commands before this were final when last reported
+  CommandChanges changes_;
 };
 
 }  // namespace teleprog::session
