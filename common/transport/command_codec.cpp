@@ -312,6 +312,31 @@ UnpackedStream unpack_stream_body(const std::vector<std::uint8_t>& bytes) {
   return out;
 }
 
+std::string packing_error(const CommandStream& stream) {
+  const auto over = [](const std::string& field, std::size_t n, std::size_t bound) {
+    return n <= bound ? std::string() : field + ": " + std::to_string(n) +
+                                            " elements exceed the bound of " + std::to_string(bound);
+  };
+  std::string e = over("commands", stream.commands.size(), kMaxCommandsPerMessage);
+  for (std::size_t i = 0; i < stream.commands.size() && e.empty(); ++i) {
+    const WireCommand& c = stream.commands[i];
+    const std::string at = "commands[" + std::to_string(i) + "]";
+    e = over(at + ".args", c.args.size(), kMaxArgsPerCommand);
+    if (e.empty()) e = over(at + ".groups", c.groups.size(), kMaxGroupsPerCommand);
+    for (std::size_t g = 0; g < c.groups.size() && e.empty(); ++g) {
+      if (c.groups[g] > kMaxArgsPerCommand) {
+        e = at + ".groups[" + std::to_string(g) + "]: a group of " + std::to_string(c.groups[g]) +
+            " arguments exceeds the bound of " + std::to_string(kMaxArgsPerCommand);
+      }
+    }
+    for (std::size_t j = 0; j < c.args.size() && e.empty(); ++j) {
+      e = over(at + ".args[" + std::to_string(j) + "].scalars", c.args[j].scalars.size(),
+               kMaxScalarsPerArg);
+    }
+  }
+  return e;
+}
+
 const std::vector<std::string>& codec_dictionary() { return kDictionary; }
 
 }  // namespace teleprog::transport

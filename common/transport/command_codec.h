@@ -1,8 +1,9 @@
 #pragma once
 // The compact, lossless byte encoding of a command stream's body (everything of a CommandStream
-// but its Header), carried by idl/teleprog.idl as `sequence<octet> packed` and counted by
-// estimate_wire_size. Symbolic commands are short (seed §8: the point is to send little), so the
-// encoding spends bytes only on what varies:
+// but its Header): what a command stream costs on the modelled space link, carried there as
+// idl/teleprog.idl's CommandStreamFrame.body (link_frame.h) and counted by estimate_wire_size.
+// Symbolic commands are short (seed §8: the point is to send little), so the encoding spends
+// bytes only on what varies:
 //   body    := varint stream_id, varint first_seq, flags, varint count, command*
 //   flags   := bit0 closes_stream, bit1 retransmission, bit2 explicit seqs (else first_seq + i)
 //   command := [varint seq if explicit], string op, counts, varint group*, arg*
@@ -28,6 +29,11 @@ namespace teleprog::transport {
 /// The body of `stream` (header excluded) in the compact encoding. Lossless for any input,
 /// including non-finite numbers and strings outside the dictionary.
 std::vector<std::uint8_t> pack_stream_body(const CommandStream& stream);
+
+/// "" when unpack_stream_body(pack_stream_body(stream)) gives the stream back, else the first
+/// bound of the decoder the stream exceeds, naming the field and the count, e.g.
+/// "commands[3].args: 13 elements exceed the bound of 12".
+std::string packing_error(const CommandStream& stream);
 
 /// The result of unpacking: the stream (header left default) or why the bytes are not a body.
 struct UnpackedStream {

@@ -67,7 +67,7 @@ std::size_t estimate_wire_size(const Message& message) {
         using T = std::decay_t<decltype(m)>;
         std::size_t size = header_size(m.header);
         if constexpr (std::is_same_v<T, CommandStream>) {
-          size += 4 + pack_stream_body(m).size();  // sequence<octet>: length + bytes
+          size += 4 + pack_stream_body(m).size();  // the frame's sequence<octet>: length + bytes
         } else if constexpr (std::is_same_v<T, CommandStatus>) {
           size += 8 + 8 + 4 + 4 + 8 + string_size(m.termination) + string_size(m.reason) +
                   kPoseSize + 6 * 8 + 8;

@@ -1,6 +1,7 @@
 #pragma once
 // The inter-site messages as plain domain structs. The IDL types (idl/teleprog.idl) mirror these
-// one to one; the dds library converts at the edge, so no algorithm ever sees a generated type.
+// (a CommandStream's WireCommands as one IDL struct per construct); the dds library converts at
+// the edge, so no algorithm ever sees a generated type.
 // Times are mission-clock seconds; poses are position [m] + unit quaternion (w, x, y, z).
 
 #include <array>
@@ -11,14 +12,17 @@
 
 namespace teleprog::transport {
 
-// Bounds of the bounded sequences of idl/teleprog.idl (fastddsgen 2.3 does not enforce them; the
-// dds adapter and the language's wire decoder check them). Keep in step with the IDL.
+// Bounds of the wire form. Commands, objects and the frame body are the bounded sequences of
+// idl/teleprog.idl (fastddsgen 2.3 does not enforce them; the dds adapter checks them; keep in
+// step with the IDL); the per-command bounds are those of the generic WireCommand, checked by the
+// codec (command_codec.h) and the language's wire decoder (the IDL's structs fix their shapes).
 inline constexpr std::size_t kMaxScalarsPerArg = 6;
 inline constexpr std::size_t kMaxArgsPerCommand = 12;
 inline constexpr std::size_t kMaxGroupsPerCommand = 6;
 inline constexpr std::size_t kMaxCommandsPerMessage = 128;
 inline constexpr std::size_t kMaxObjectsPerUpdate = 64;
-/// Bound of CommandStream.body, the packed commands (common/transport/command_codec.h).
+/// Bound of CommandStreamFrame.body, a stream's packed commands on the modelled link
+/// (command_codec.h, link_frame.h).
 inline constexpr std::size_t kMaxStreamBodyBytes = 32768;
 
 /// Every message starts with this. `seq` counts messages per (source, topic) from 1.
@@ -191,8 +195,10 @@ const char* direction_name(Direction direction);
 const Header& header_of(const Message& message);
 Header& header_of(Message& message);
 
-/// A conservative estimate of the CDR-serialised size in bytes of a message (used by the
-/// in-memory link when no exact serialiser is injected; the dds library provides the exact one).
+/// A conservative estimate of the bytes a message occupies on the modelled link: the CDR size of
+/// its link frame (link_frame.h: a command stream as header + packed body), with worst-case
+/// padding. Used by the in-memory link when no exact size is injected; the dds library provides
+/// the exact one (dds::link_frame_size).
 std::size_t estimate_wire_size(const Message& message);
 
 const char* state_name(CommandStatus::State state);
