@@ -1,6 +1,7 @@
 #pragma once
-// The IDL mapping: AST <-> transport::WireCommand / CommandStream (the dds layer maps those one
-// to one onto the IDL structs of idl/teleprog.idl). Lossless: from_wire(to_wire(c)) is
+// The wire mapping: AST <-> transport::WireCommand / CommandStream, the generic form the codec
+// and the reliable protocol carry (the dds adapter maps it onto one IDL struct per construct of
+// idl/teleprog.idl, idl/dds/convert_command.cpp). Lossless: from_wire(to_wire(c)) is
 // equivalent(…) to c. Comments and source positions are text-only and are not sent.
 //
 // Argument forms map to CommandArg kinds: scalar -> kScalar (also the zero-vector shorthand 0),
@@ -25,7 +26,7 @@ struct Decoded {
   bool ok() const { return value.has_value(); }
 };
 
-/// Bounds of idl/teleprog.idl (defined once, in common/transport/messages.h).
+/// Bounds of the wire form (defined once, in common/transport/messages.h).
 inline constexpr std::size_t kWireMaxArgs = transport::kMaxArgsPerCommand;
 inline constexpr std::size_t kWireMaxScalars = transport::kMaxScalarsPerArg;
 inline constexpr std::size_t kWireMaxGroups = transport::kMaxGroupsPerCommand;

@@ -1,7 +1,7 @@
 # dds: IDL <-> domain structs and the Fast DDS transport adapter (ARCHITECTURE.md §2: depends on
-# common and idl only).
-tp_library(tp_dds SOURCES convert.cpp dds_endpoint.cpp
+# common and idl only). The command mapping follows the language's signatures (tp_lang).
+tp_library(tp_dds SOURCES convert.cpp convert_command.cpp dds_endpoint.cpp
   PUBLIC_DEPS tp_transport
-  PRIVATE_DEPS tp_idl tp_log)
-# convert.h exposes generated types to the link emulator and the dds tests only.
+  PRIVATE_DEPS tp_idl tp_lang tp_log)
+# convert.h exposes generated types to the dds tests only.
 target_link_libraries(tp_dds PUBLIC tp_idl)

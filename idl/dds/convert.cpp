@@ -1,7 +1,5 @@
 #include "idl/dds/convert.h"
 
-#include "common/transport/command_codec.h"
-
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +7,7 @@ namespace teleprog::dds {
 namespace {
 
 // Bounds of idl/teleprog.idl (fastddsgen 2.3 does not enforce them).
+constexpr std::size_t kMaxCommands = transport::kMaxCommandsPerMessage;
 constexpr std::size_t kMaxBodyBytes = transport::kMaxStreamBodyBytes;
 constexpr std::size_t kMaxObjects = transport::kMaxObjectsPerUpdate;
 
@@ -47,20 +46,47 @@ E checked_enum(uint8_t value, uint8_t max, const char* field) {
 }  // namespace
 
 msg::CommandStream to_idl(const transport::CommandStream& m) {
+  check_bound(m.commands.size(), kMaxCommands, "CommandStream.commands");
   msg::CommandStream out;
   out.header(to_idl(m.header));
-  out.body(transport::pack_stream_body(m));
-  check_bound(out.body().size(), kMaxBodyBytes, "CommandStream.body");
+  out.stream_id(m.stream_id);
+  out.first_seq(m.first_seq);
+  out.closes_stream(m.closes_stream);
+  out.retransmission(m.retransmission);
+  out.commands().reserve(m.commands.size());
+  for (std::size_t i = 0; i < m.commands.size(); ++i) {
+    out.commands().push_back(to_idl(m.commands[i], "CommandStream.commands[" + std::to_string(i) + "]"));
+  }
   return out;
 }
 
 transport::CommandStream from_idl(const msg::CommandStream& m) {
-  check_bound(m.body().size(), kMaxBodyBytes, "CommandStream.body");
-  auto unpacked = transport::unpack_stream_body(m.body());
-  if (!unpacked.stream) throw std::invalid_argument("CommandStream.body: " + unpacked.error);
-  transport::CommandStream out = std::move(*unpacked.stream);
+  check_bound(m.commands().size(), kMaxCommands, "CommandStream.commands");
+  transport::CommandStream out;
   out.header = from_idl(m.header());
+  out.stream_id = m.stream_id();
+  out.first_seq = m.first_seq();
+  out.closes_stream = m.closes_stream();
+  out.retransmission = m.retransmission();
+  out.commands.reserve(m.commands().size());
+  for (std::size_t i = 0; i < m.commands().size(); ++i) {
+    out.commands.push_back(
+        from_idl(m.commands()[i], "CommandStream.commands[" + std::to_string(i) + "]"));
+  }
   return out;
+}
+
+msg::CommandStreamFrame to_idl(const transport::PackedCommandStream& m) {
+  check_bound(m.body.size(), kMaxBodyBytes, "CommandStreamFrame.body");
+  msg::CommandStreamFrame out;
+  out.header(to_idl(m.header));
+  out.body(m.body);
+  return out;
+}
+
+transport::PackedCommandStream from_idl(const msg::CommandStreamFrame& m) {
+  check_bound(m.body().size(), kMaxBodyBytes, "CommandStreamFrame.body");
+  return {from_idl(m.header()), m.body()};
 }
 
 msg::CommandStatus to_idl(const transport::CommandStatus& m) {

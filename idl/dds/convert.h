@@ -1,10 +1,16 @@
 #pragma once
-// Domain struct <-> generated IDL type conversions. Internal to the dds adapter and the link
-// emulator: nothing else includes generated types. from_idl validates the bounds fastddsgen 2.3
-// does not enforce and throws std::invalid_argument naming the field.
+// Domain struct <-> generated IDL type conversions. Internal to the dds adapter and its tests:
+// nothing else includes generated types. to_idl throws std::invalid_argument naming the field
+// and the offending value for what the IDL cannot carry; from_idl validates the bounds and enum
+// ranges fastddsgen 2.3 does not enforce and throws std::invalid_argument naming the field.
+//
+//   msg::CommandStream typed = dds::to_idl(stream);  // commands as IDL structs (Move{p, o}, ...)
+//   transport::CommandStream back = dds::from_idl(typed);
 
+#include "common/transport/link_frame.h"
 #include "common/transport/messages.h"
 #include "idl/teleprog.h"
+#include <string>
 #include "idl/teleprogPubSubTypes.h"
 
 namespace teleprog::dds {
@@ -18,6 +24,18 @@ msg::OperatorControl to_idl(const transport::OperatorControl& m);
 msg::LinkStatistics to_idl(const transport::LinkStatistics& m);
 
 transport::CommandStream from_idl(const msg::CommandStream& m);
+
+/// One command as its construct's IDL struct (convert_command.cpp); `field` names it in errors,
+/// e.g. "CommandStream.commands[3]". Throws for an unknown op and for a count, group or form of
+/// arguments the construct's struct cannot carry; values travel as they are (the workcell's
+/// lang::from_wire judges them).
+msg::Command to_idl(const transport::WireCommand& command, const std::string& field);
+/// Throws for an unknown construct or enumerator, naming the field.
+transport::WireCommand from_idl(const msg::Command& command, const std::string& field);
+
+/// A command stream's link frame (the link gateway's form, link_frame.h), for its exact size.
+msg::CommandStreamFrame to_idl(const transport::PackedCommandStream& m);
+transport::PackedCommandStream from_idl(const msg::CommandStreamFrame& m);
 transport::CommandStatus from_idl(const msg::CommandStatus& m);
 transport::WorkcellState from_idl(const msg::WorkcellState& m);
 transport::EnvironmentUpdate from_idl(const msg::EnvironmentUpdate& m);
@@ -33,6 +51,7 @@ template <> struct IdlOf<transport::WorkcellState> { using Type = msg::WorkcellS
 template <> struct IdlOf<transport::EnvironmentUpdate> { using Type = msg::EnvironmentUpdate; using Support = msg::EnvironmentUpdatePubSubType; };
 template <> struct IdlOf<transport::Alert> { using Type = msg::Alert; using Support = msg::AlertPubSubType; };
 template <> struct IdlOf<transport::OperatorControl> { using Type = msg::OperatorControl; using Support = msg::OperatorControlPubSubType; };
+template <> struct IdlOf<transport::PackedCommandStream> { using Type = msg::CommandStreamFrame; using Support = msg::CommandStreamFramePubSubType; };
 template <> struct IdlOf<transport::LinkStatistics> { using Type = msg::LinkStatistics; using Support = msg::LinkStatisticsPubSubType; };
 
 }  // namespace teleprog::dds

@@ -309,4 +309,11 @@ std::size_t serialized_size(const Message& message) {
   return std::visit([](const auto& m) { return typed_serialized_size(m); }, message);
 }
 
+std::size_t link_frame_size(const Message& message) {
+  if (const auto* stream = std::get_if<transport::CommandStream>(&message)) {
+    return typed_serialized_size(transport::pack_for_link(*stream));
+  }
+  return serialized_size(message);
+}
+
 }  // namespace teleprog::dds

@@ -53,8 +53,16 @@ class DdsEndpoint final : public transport::Endpoint {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Exact CDR-serialised size in bytes (including the 4-byte encapsulation) of a message, as the
-/// link model charges it against the bandwidth.
+/// Exact CDR-serialised size in bytes (including the 4-byte encapsulation) of a message as its
+/// IDL type on a DDS domain (a command stream typed down to every argument).
 std::size_t serialized_size(const transport::Message& message);
+
+/// Bytes a message occupies on the modelled link: the exact CDR size (encapsulation included) of
+/// its link frame (common/transport/link_frame.h): a command stream as idl/teleprog.idl's
+/// CommandStreamFrame (header + packed body), any other message as its IDL type. What the link
+/// emulator and the in-memory link charge against the bandwidth, and what the station counts
+/// as uplink bytes (SupervisorConfig::wire_size).
+/// @throws std::invalid_argument when a stream does not fit a frame (transport::pack_for_link).
+std::size_t link_frame_size(const transport::Message& message);
 
 }  // namespace teleprog::dds

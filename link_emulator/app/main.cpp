@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<tp::link::StatsCsvWriter> stats;
     if (!stats_csv.empty()) stats = std::make_unique<tp::link::StatsCsvWriter>(stats_csv);
     tp::time::HostSteadyClock clock;
-    tp::link_emulator::Emulator emulator(*profile, seed, clock, &tp::dds::serialized_size);
+    tp::link_emulator::Emulator emulator(*profile, seed, clock, &tp::dds::link_frame_size);
 
     const std::string profiles_file = tp::runtime::find_project_file(dds_profile);
     auto options_for = [&](int domain, Direction incoming, Direction outgoing) {

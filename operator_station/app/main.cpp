@@ -54,7 +54,7 @@ tp::supervisor::SupervisorConfig supervisor_config(const RunSettings& r) {
   tp::supervisor::SupervisorConfig c;
   c.policy = tp::supervisor::policy_from_name(r.policy_name);
   c.retransmit_timeout_s = retransmit_timeout(r.link);
-  c.wire_size = &tp::dds::serialized_size;
+  c.wire_size = &tp::dds::link_frame_size;
   return c;
 }
 

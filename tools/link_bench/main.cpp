@@ -69,7 +69,11 @@ tp::transport::CommandStream make_message(std::uint64_t seq, double now_s, std::
   m.first_seq = seq;
   tp::transport::WireCommand c;
   c.seq = seq;
-  c.op = "Ping";
+  c.op = "Ping";  // Ping (number, payload): a constant number keeps every frame the same size
+  tp::transport::CommandArg number;
+  number.kind = tp::transport::CommandArg::Kind::kScalar;
+  number.scalars = {{0.0, ""}};
+  c.args.push_back(number);
   tp::transport::CommandArg pad;
   pad.kind = tp::transport::CommandArg::Kind::kWord;
   pad.text.assign(padding, 'x');
@@ -121,7 +125,7 @@ Run run(const std::string& bin, const std::string& dds_profile, const std::strin
     throw std::runtime_error("emulator not reachable");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  result.message_bytes = tp::dds::serialized_size(make_message(1, 0, padding));
+  result.message_bytes = tp::dds::link_frame_size(make_message(1, 0, padding));  // as charged
   const double start_s = clock.now_s();
   const double period_s = 1.0 / rate_hz;
   for (std::uint64_t seq = 1;; ++seq) {

@@ -63,7 +63,7 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
                                   const link::LinkProfile& profile, time::SimulatedClock& clock,
                                   Session& session) {
   const double wall_start_s = time::SteadyClock::steady_now_s();
-  link::InMemoryLink channel(profile, o.seed, clock, &dds::serialized_size);
+  link::InMemoryLink channel(profile, o.seed, clock, &dds::link_frame_size);
   workcell::RunnerOptions runner_options;
   if (scenario.robot.initial_given) runner_options.q0 = scenario.robot.q0;
   runner_options.state_period_s = state_period_s(profile);
@@ -82,7 +82,7 @@ station::RunReport run_in_process(const RunOptions& o, const scenario::Scenario&
   while (clock.now_s() < o.max_time_s) {
     const double now_s = clock.now_s();
     for (const auto& m : channel.station().take()) {
-      downlink_bytes += dds::serialized_size(m);
+      downlink_bytes += dds::link_frame_size(m);
       link_up = link_up || std::holds_alternative<transport::WorkcellState>(m);
       session.on_message(m, now_s);
     }
@@ -135,7 +135,7 @@ supervisor::SupervisorConfig supervisor_config(const RunOptions& o, const link::
   supervisor::SupervisorConfig c;
   c.policy = supervisor::policy_from_name(o.policy);
   c.retransmit_timeout_s = retransmit_timeout(profile);
-  c.wire_size = &dds::serialized_size;
+  c.wire_size = &dds::link_frame_size;
   return c;
 }
 
