@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 namespace teleprog::link_emulator {
 
@@ -22,6 +23,7 @@ bool Emulator::offer(const transport::Message& message) {
   const transport::Topic topic = transport::topic_of(message);
   const Direction direction = transport::direction_of(topic);
   if (direction == Direction::kLocal) return false;
+  transport::LinkFrame frame = transport::to_link_frame(message);
   const std::size_t bytes = size_(message);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -34,7 +36,7 @@ bool Emulator::offer(const transport::Message& message) {
     record.bytes = bytes;
     record.sent_s = now_s;
     records_.push_back(record);
-    in_flight_.emplace(id, InFlight{message, records_.size() - 1});
+    in_flight_.emplace(id, InFlight{std::move(frame), records_.size() - 1});
     link_.channel(direction).submit(id, bytes, now_s);
   }
   wake_.notify_one();
@@ -42,14 +44,14 @@ bool Emulator::offer(const transport::Message& message) {
 }
 
 void Emulator::run_once(const Deliver& deliver, double max_wait_s) {
-  std::vector<std::pair<Direction, transport::Message>> due;
+  std::vector<std::pair<Direction, transport::LinkFrame>> due;
   std::unique_lock<std::mutex> lock(mutex_);
   const double now_s = now_locked();
   for (Direction direction : {Direction::kUplink, Direction::kDownlink}) {
     for (const auto& event : link_.channel(direction).poll(now_s)) {
       auto it = in_flight_.find(event.id);
       if (it == in_flight_.end()) continue;
-      if (event.delivered) due.emplace_back(direction, it->second.message);
+      if (event.delivered) due.emplace_back(direction, it->second.frame);
       if (!event.duplicate) {
         auto& record = records_[it->second.record];
         if (event.delivered) {
@@ -66,7 +68,8 @@ void Emulator::run_once(const Deliver& deliver, double max_wait_s) {
   }
   if (!due.empty()) {
     lock.unlock();
-    for (const auto& [direction, message] : due) deliver(direction, message);
+    // Decoded on the far side, outside the lock.
+    for (const auto& [direction, frame] : due) deliver(direction, transport::from_link_frame(frame));
     return;  // come straight back: more may have become due while publishing
   }
   double wait_s = max_wait_s;

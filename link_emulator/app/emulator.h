@@ -1,9 +1,12 @@
 #pragma once
 // The link emulator's core, free of DDS: messages offered by either side go through the link
-// model and come out when their time has come. Thread-safe: DDS listener threads offer, one
-// scheduler thread releases. Mission time comes from an injected clock.
+// model and come out when their time has come. Like a space-link gateway it carries each
+// message as its link frame (common/transport/link_frame.h: a command stream packed by the
+// compact codec) and decodes the frame on the far side. Thread-safe: DDS listener threads offer,
+// one scheduler thread releases. Mission time comes from an injected clock.
 
 #include "common/time/clock.h"
+#include "common/transport/link_frame.h"
 #include "link_emulator/link/channel.h"
 #include "link_emulator/link/stats.h"
 
@@ -17,6 +20,7 @@ namespace teleprog::link_emulator {
 
 class Emulator {
  public:
+  /// Bytes a message occupies on the link (its link frame's size, e.g. dds::link_frame_size).
   using SizeFunction = std::function<std::size_t(const transport::Message&)>;
   /// Delivers a message to the side `direction` leads to (uplink: to the workcell).
   using Deliver = std::function<void(transport::Direction, const transport::Message&)>;
@@ -25,6 +29,8 @@ class Emulator {
            SizeFunction size);
 
   /// Offers a message received from one side. Local topics are ignored (returns false).
+  /// @throws std::invalid_argument (naming the field) for a command stream that does not fit a
+  ///   link frame (transport::pack_for_link); nothing is sent then.
   bool offer(const transport::Message& message);
 
   /// Releases everything due now through `deliver` (called without the lock held), then waits
@@ -42,7 +48,7 @@ class Emulator {
 
  private:
   struct InFlight {
-    transport::Message message;
+    transport::LinkFrame frame;
     std::size_t record;
   };
   double now_locked();

@@ -27,6 +27,12 @@ std::vector<transport::Message> InMemoryLink::Side::take() {
 bool InMemoryLink::publish_from(transport::Direction outgoing, const transport::Message& message) {
   const transport::Topic topic = transport::topic_of(message);
   if (transport::direction_of(topic) != outgoing) return false;
+  transport::LinkFrame frame;
+  try {
+    frame = transport::to_link_frame(message);
+  } catch (const std::invalid_argument&) {
+    return false;  // refused locally: a stream beyond the codec's bounds never enters the link
+  }
   update();
   const double now_s = clock_.now_s();
   const std::size_t bytes = size_(message);
@@ -39,7 +45,7 @@ bool InMemoryLink::publish_from(transport::Direction outgoing, const transport::
   record.bytes = bytes;
   record.sent_s = now_s;
   records_.push_back(std::move(record));
-  in_flight_.emplace(id, InFlight{message, records_.size() - 1});
+  in_flight_.emplace(id, InFlight{std::move(frame), records_.size() - 1});
 
   link_.channel(outgoing).submit(id, bytes, now_s);
   poll_channel(outgoing, now_s);  // zero-delay links and queue drops resolve at once
@@ -59,7 +65,7 @@ void InMemoryLink::poll_channel(transport::Direction direction, double now_s) {
     if (it == in_flight_.end()) {
       throw std::logic_error("InMemoryLink: event for unknown message id " + std::to_string(e.id));
     }
-    if (e.delivered) receiver.inbox.push_back(it->second.message);
+    if (e.delivered) receiver.inbox.push_back(transport::from_link_frame(it->second.frame));
     if (!e.duplicate) {
       MessageRecord& record = records_[it->second.record_index];
       if (e.delivered) {

@@ -1,9 +1,12 @@
 #pragma once
 // The in-memory transport: two transport::Endpoint objects joined by the link model, on an
 // injected clock (a SimulatedClock in tests and experiments). Same model and seed as the DDS
-// link emulator, so an in-process run and a distributed run see the same link behaviour.
+// link emulator, so an in-process run and a distributed run see the same link behaviour; like
+// it, each message crosses as its link frame (common/transport/link_frame.h: a command stream
+// packed by the compact codec), decoded on the far side.
 
 #include "common/time/clock.h"
+#include "common/transport/link_frame.h"
 #include "common/transport/messages.h"
 #include "common/transport/transport.h"
 #include "link_emulator/link/channel.h"
@@ -21,15 +24,17 @@ namespace teleprog::link {
 
 /// The station and the workcell connected through a Link. The station publishes uplink topics
 /// (transport::direction_of(topic) == kUplink) and takes downlink ones; the workcell the reverse.
-/// Publishing a topic of the other direction (or a local one such as LinkStatistics) returns
-/// false and sends nothing.
+/// Publishing a topic of the other direction (or a local one such as LinkStatistics), or a
+/// command stream that does not fit a link frame (transport::pack_for_link), returns false and
+/// sends nothing.
 ///
 /// Every publish() and take() first polls both channels at clock.now_s(); take() returns the
 /// messages whose arrival <= now in arrival order. Single-threaded; the clock and the link must
 /// outlive the endpoints handed out. Not copyable or movable (the endpoints point back here).
 class InMemoryLink {
  public:
-  /// Bytes a message occupies on the wire before framing (the CDR-serialised size).
+  /// Bytes a message occupies on the link before the profile's framing overhead: the CDR size of
+  /// its link frame (dds::link_frame_size; transport::estimate_wire_size bounds it).
   using SizeFunction = std::function<std::size_t(const transport::Message&)>;
 
   /// @throws std::invalid_argument when the profile's specs are invalid or `size` is empty.
@@ -75,7 +80,7 @@ class InMemoryLink {
     transport::Direction outgoing_;
   };
   struct InFlight {
-    transport::Message message;
+    transport::LinkFrame frame;
     std::size_t record_index;
   };
 

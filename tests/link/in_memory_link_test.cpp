@@ -122,6 +122,38 @@ TEST(InMemoryLink, PublishingTheWrongDirectionIsRefusedAndSendsNothing) {
   EXPECT_TRUE(link.workcell().publish(transport::Alert{}));
 }
 
+TEST(InMemoryLink, AStreamTheFarSideCouldNotDecodeIsRefusedAndSendsNothing) {
+  // Each stream crosses packed by the compact codec (link_frame.h); one beyond the codec's
+  // bounds would not decode on the far side, so it never enters the link.
+  time::SimulatedClock clock;
+  InMemoryLink link(delay_profile(0.0), 1, clock);
+  CommandStream s = stream(1);
+  s.commands[0].args.resize(transport::kMaxArgsPerCommand + 1);
+  EXPECT_FALSE(link.station().publish(s));
+  EXPECT_TRUE(link.records().empty());
+  EXPECT_TRUE(link.workcell().take().empty());
+}
+
+TEST(InMemoryLink, WhatArrivesIsTheDecodedFrameEqualToWhatWasSent) {
+  time::SimulatedClock clock;
+  InMemoryLink link(delay_profile(0.0), 1, clock);
+  CommandStream s = stream(2);
+  s.closes_stream = false;
+  s.retransmission = true;
+  s.commands[0].args[0].scalars[0].coef = 0.1 + 0.2;  // not a short decimal: sent raw, bit for bit
+  ASSERT_TRUE(link.station().publish(s));
+  const auto got = link.workcell().take();
+  ASSERT_EQ(got.size(), 1u);
+  const auto& r = std::get<CommandStream>(got[0]);
+  EXPECT_EQ(r.header.source, "station");
+  EXPECT_EQ(r.header.seq, 2u);
+  EXPECT_FALSE(r.closes_stream);
+  EXPECT_TRUE(r.retransmission);
+  EXPECT_EQ(r.commands[0].seq, 20u);
+  EXPECT_EQ(r.commands[0].args[0].scalars[0].coef, 0.1 + 0.2);
+  EXPECT_EQ(r.commands[0].args[0].scalars[0].symbol, "F_slide");
+}
+
 TEST(InMemoryLink, ExecutorJumpingToNextDeliveryGetsEverythingInOrder) {
   time::SimulatedClock clock;
   LinkProfile profile = delay_profile(1.1);
