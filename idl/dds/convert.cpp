@@ -35,6 +35,11 @@ msg::Pose to_idl(const transport::PoseValue& p) {
 }
 transport::PoseValue from_idl(const msg::Pose& p) { return {p.p_m(), p.q_wxyz()}; }
 
+// The prefix of a command's fields in errors (built only on failure).
+std::string command_field(std::size_t i) {
+  return "CommandStream.commands[" + std::to_string(i) + "].";
+}
+
 template <typename E>
 E checked_enum(uint8_t value, uint8_t max, const char* field) {
   if (value > max) {
@@ -55,7 +60,11 @@ msg::CommandStream to_idl(const transport::CommandStream& m) {
   out.retransmission(m.retransmission);
   out.commands().reserve(m.commands.size());
   for (std::size_t i = 0; i < m.commands.size(); ++i) {
-    out.commands().push_back(to_idl(m.commands[i], "CommandStream.commands[" + std::to_string(i) + "]"));
+    try {
+      out.commands().push_back(to_idl(m.commands[i]));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(command_field(i) + e.what());
+    }
   }
   return out;
 }
@@ -70,8 +79,11 @@ transport::CommandStream from_idl(const msg::CommandStream& m) {
   out.retransmission = m.retransmission();
   out.commands.reserve(m.commands().size());
   for (std::size_t i = 0; i < m.commands().size(); ++i) {
-    out.commands.push_back(
-        from_idl(m.commands()[i], "CommandStream.commands[" + std::to_string(i) + "]"));
+    try {
+      out.commands.push_back(from_idl(m.commands()[i]));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(command_field(i) + e.what());
+    }
   }
   return out;
 }

@@ -10,7 +10,6 @@
 #include "common/transport/link_frame.h"
 #include "common/transport/messages.h"
 #include "idl/teleprog.h"
-#include <string>
 #include "idl/teleprogPubSubTypes.h"
 
 namespace teleprog::dds {
@@ -25,13 +24,14 @@ msg::LinkStatistics to_idl(const transport::LinkStatistics& m);
 
 transport::CommandStream from_idl(const msg::CommandStream& m);
 
-/// One command as its construct's IDL struct (convert_command.cpp); `field` names it in errors,
-/// e.g. "CommandStream.commands[3]". Throws for an unknown op and for a count, group or form of
-/// arguments the construct's struct cannot carry; values travel as they are (the workcell's
+/// One command as its construct's IDL struct (convert_command.cpp). Throws for an unknown op
+/// and for a count, group or form of arguments the construct's struct cannot carry, naming the
+/// field relative to the command ("args.move.o: expected ..., got the word 'edge'"; the stream
+/// conversions prefix "CommandStream.commands[i]."); values travel as they are (the workcell's
 /// lang::from_wire judges them).
-msg::Command to_idl(const transport::WireCommand& command, const std::string& field);
-/// Throws for an unknown construct or enumerator, naming the field.
-transport::WireCommand from_idl(const msg::Command& command, const std::string& field);
+msg::Command to_idl(const transport::WireCommand& command);
+/// Throws for an unknown construct or enumerator, naming the field relative to the command.
+transport::WireCommand from_idl(const msg::Command& command);
 
 /// A command stream's link frame (the link gateway's form, link_frame.h), for its exact size.
 msg::CommandStreamFrame to_idl(const transport::PackedCommandStream& m);

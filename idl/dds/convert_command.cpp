@@ -16,6 +16,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace teleprog::dds {
 namespace {
@@ -42,7 +43,7 @@ std::string scalar_text(const transport::Scalar& s) {
          (s.symbol.empty() ? "" : "*" + s.symbol);
 }
 
-// The offending argument, for error messages: "the word 'edge'", "a vector of 2 scalars".
+// The offending argument, for error messages: "the word 'edge'", "the vector <0, F_push>".
 std::string describe(const CommandArg& a) {
   switch (a.kind) {
     case Kind::kScalar:
@@ -50,7 +51,13 @@ std::string describe(const CommandArg& a) {
         return "the scalar " + scalar_text(a.scalars[0]);
       }
       return "a scalar argument of " + std::to_string(a.scalars.size()) + " scalars";
-    case Kind::kVector: return "a vector of " + std::to_string(a.scalars.size()) + " scalars";
+    case Kind::kVector: {
+      std::string v = "the vector <";
+      for (std::size_t i = 0; i < a.scalars.size(); ++i) {
+        v += (i > 0 ? ", " : "") + scalar_text(a.scalars[i]);
+      }
+      return v + ">";
+    }
     case Kind::kLabel: return "the label '" + a.text + (a.frame.empty() ? "" : ":" + a.frame) + "'";
     case Kind::kWord: return "the word '" + a.text + "'";
     case Kind::kList: return "the list '" + a.text + "'";
@@ -70,11 +77,11 @@ bool is_zero_shorthand(const CommandArg& a) {
          a.scalars[0].symbol.empty() && a.text.empty() && a.frame.empty();
 }
 
-// Reads a WireCommand's arguments in order, one IDL field each; `field_` is the IDL path of
-// the construct's struct ("CommandStream.commands[3].args.move").
+// Reads a WireCommand's arguments in order, one IDL field each; `member_` is the construct's
+// member of CommandArgs ("move"). Field paths are composed only on failure.
 class ArgReader {
  public:
-  ArgReader(const transport::WireCommand& w, std::string field) : w_(w), field_(std::move(field)) {}
+  ArgReader(const transport::WireCommand& w, const char* member) : w_(w), member_(member) {}
 
   double number(const char* name) {
     const CommandArg& a = next(name);
@@ -178,25 +185,25 @@ class ArgReader {
     return out;
   }
   const CommandArg& next(const char* name) {
-    if (i_ >= w_.args.size()) fail(field_ + "." + name, "missing argument");
+    if (i_ >= w_.args.size()) fail(field(name), "missing argument");
     return w_.args[i_++];
   }
   [[noreturn]] void wrong(const char* name, const CommandArg& a, const char* expected) const {
-    fail(field_ + "." + name, "expected " + std::string(expected) + ", got " + describe(a));
+    fail(field(name), "expected " + std::string(expected) + ", got " + describe(a));
   }
+  std::string field(const char* name) const { return std::string("args.") + member_ + "." + name; }
 
   const transport::WireCommand& w_;
-  std::string field_;
+  const char* member_;
   std::size_t i_ = 0;
 };
 
-msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireCommand& w,
-                                        const std::string& args) {
+msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireCommand& w) {
   using lang::Op;
   msg::CommandArgs out;
   switch (op) {
     case Op::kLabelVector: {
-      ArgReader r(w, args + ".label_vector");
+      ArgReader r(w, "label_vector");
       msg::LabelVector c;
       c.label(r.label("label"));
       c.v(r.vector("v"));
@@ -205,24 +212,24 @@ msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireComman
     }
     case Op::kLabelNormal: {
       msg::LabelNormal c;
-      c.label(ArgReader(w, args + ".label_normal").label("label"));
+      c.label(ArgReader(w, "label_normal").label("label"));
       out.label_normal(std::move(c));
       break;
     }
     case Op::kLabelContactPt: {
       msg::LabelContactPt c;
-      c.label(ArgReader(w, args + ".label_contact_pt").label("label"));
+      c.label(ArgReader(w, "label_contact_pt").label("label"));
       out.label_contact_pt(std::move(c));
       break;
     }
     case Op::kTrackContactPt: {
       msg::TrackContactPt c;
-      c.label(ArgReader(w, args + ".track_contact_pt").label("label"));
+      c.label(ArgReader(w, "track_contact_pt").label("label"));
       out.track_contact_pt(std::move(c));
       break;
     }
     case Op::kCreateFrame: {
-      ArgReader r(w, args + ".create_frame");
+      ArgReader r(w, "create_frame");
       msg::CreateFrame c;
       c.name(r.framed_label("name"));
       c.origin(r.framed_label("origin"));
@@ -234,18 +241,18 @@ msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireComman
     }
     case Op::kAssignFrame: {
       msg::AssignFrame c;
-      c.name(ArgReader(w, args + ".assign_frame").label("name"));
+      c.name(ArgReader(w, "assign_frame").label("name"));
       out.assign_frame(std::move(c));
       break;
     }
     case Op::kAssignMode: {
       msg::AssignMode c;
-      c.selection(ArgReader(w, args + ".assign_mode").selection("selection"));
+      c.selection(ArgReader(w, "assign_mode").selection("selection"));
       out.assign_mode(std::move(c));
       break;
     }
     case Op::kForce: {
-      ArgReader r(w, args + ".force");
+      ArgReader r(w, "force");
       msg::Force c;
       c.f(r.force_vector("f"));
       c.tau(r.force_vector("tau"));
@@ -253,7 +260,7 @@ msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireComman
       break;
     }
     case Op::kVelocity: {
-      ArgReader r(w, args + ".velocity");
+      ArgReader r(w, "velocity");
       msg::Velocity c;
       c.v(r.vector("v"));
       c.omega(r.vector("omega"));
@@ -265,19 +272,18 @@ msg::CommandArgs frame_and_force_to_idl(lang::Op op, const transport::WireComman
   return out;
 }
 
-msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireCommand& w,
-                                         const std::string& args) {
+msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireCommand& w) {
   using lang::Op;
   msg::CommandArgs out;
   switch (op) {
     case Op::kTime: {
       msg::Time c;
-      c.t_s(ArgReader(w, args + ".time").number("t_s"));
+      c.t_s(ArgReader(w, "time").number("t_s"));
       out.time(std::move(c));
       break;
     }
     case Op::kGuardPosition: {
-      ArgReader r(w, args + ".guard_position");
+      ArgReader r(w, "guard_position");
       msg::GuardPosition c;
       c.p(r.vector("p"));
       c.o(r.vector("o"));
@@ -285,7 +291,7 @@ msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireComma
       break;
     }
     case Op::kGuardForce: {
-      ArgReader r(w, args + ".guard_force");
+      ArgReader r(w, "guard_force");
       msg::GuardForce c;
       c.f(r.force_vector("f"));
       c.tau(r.force_vector("tau"));
@@ -293,7 +299,7 @@ msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireComma
       break;
     }
     case Op::kGuardAcceleration: {
-      ArgReader r(w, args + ".guard_acceleration");
+      ArgReader r(w, "guard_acceleration");
       msg::GuardAcceleration c;
       c.a(r.vector("a"));
       c.alpha(r.vector("alpha"));
@@ -301,7 +307,7 @@ msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireComma
       break;
     }
     case Op::kMove: {
-      ArgReader r(w, args + ".move");
+      ArgReader r(w, "move");
       msg::Move c;
       c.p(r.vector("p"));
       c.o(r.vector("o"));
@@ -310,12 +316,12 @@ msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireComma
     }
     case Op::kSlide: {
       msg::Slide c;
-      c.p(ArgReader(w, args + ".slide").vector("p"));
+      c.p(ArgReader(w, "slide").vector("p"));
       out.slide(std::move(c));
       break;
     }
     case Op::kPivot: {
-      ArgReader r(w, args + ".pivot");
+      ArgReader r(w, "pivot");
       msg::Pivot c;
       c.feature1(r.feature("feature1"));
       c.feature2(r.feature("feature2"));
@@ -329,13 +335,12 @@ msg::CommandArgs guard_and_motion_to_idl(lang::Op op, const transport::WireComma
   return out;
 }
 
-msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::WireCommand& w,
-                                               const std::string& args) {
+msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::WireCommand& w) {
   using lang::Op;
   msg::CommandArgs out;
   switch (op) {
     case Op::kGrasp: {
-      ArgReader r(w, args + ".grasp");
+      ArgReader r(w, "grasp");
       msg::Grasp c;
       c.feature1(r.label("feature1"));
       c.feature2(r.label("feature2"));
@@ -343,7 +348,7 @@ msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::Wir
       break;
     }
     case Op::kContact: {
-      ArgReader r(w, args + ".contact");
+      ArgReader r(w, "contact");
       msg::Contact c;
       c.feature1(r.feature("feature1"));
       c.feature2(r.feature("feature2"));
@@ -351,7 +356,7 @@ msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::Wir
       break;
     }
     case Op::kTolerance: {
-      ArgReader r(w, args + ".tolerance");
+      ArgReader r(w, "tolerance");
       msg::Tolerance c;
       c.eps_p_m(r.number("eps_p_m"));
       c.eps_o_rad(r.number("eps_o_rad"));
@@ -361,7 +366,7 @@ msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::Wir
       break;
     }
     case Op::kInsert: {
-      ArgReader r(w, args + ".insert");
+      ArgReader r(w, "insert");
       msg::Insert c;
       c.peg(r.label("peg"));
       c.hole(r.label("hole"));
@@ -381,66 +386,55 @@ msg::CommandArgs effector_and_extension_to_idl(lang::Op op, const transport::Wir
 
 std::string groups_text(const std::vector<std::uint32_t>& groups) {
   std::string s = "{";
-  for (std::size_t i = 0; i < groups.size(); ++i) s += (i > 0 ? ", " : "") + std::to_string(groups[i]);
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    s += (i > 0 ? ", " : "") + std::to_string(groups[i]);
+  }
   return s + "}";
 }
 
-// The argument counts of the construct's groups, and their total.
-std::vector<std::uint32_t> group_sizes(lang::Op op, std::size_t& total) {
+std::string group_sizes_text(const lang::Signature& sig) {
   std::vector<std::uint32_t> sizes;
-  total = 0;
-  for (const auto& group : lang::signature(op).groups) {
-    sizes.push_back(static_cast<std::uint32_t>(group.size()));
-    total += group.size();
-  }
-  return sizes;
+  for (const auto& group : sig.groups) sizes.push_back(static_cast<std::uint32_t>(group.size()));
+  return groups_text(sizes);
 }
 
-// A language construct: its arguments must have the signature's count and groups (the groups
-// either as the signature has them or, for one group, empty: both decode to the same command).
-msg::CommandArgs construct_to_idl(lang::Op op, const transport::WireCommand& w,
-                                  const std::string& field) {
+// A language construct: its arguments must have the signature's count and groups. The groups
+// are as the signature has them or, for a one-group construct, may be empty (lang::from_wire
+// reads both as the same command; from_idl writes the canonical form of lang::to_wire).
+msg::CommandArgs construct_to_idl(lang::Op op, const transport::WireCommand& w) {
+  const lang::Signature& sig = lang::signature(op);
+  bool same_groups =
+      w.groups.empty() ? sig.groups.size() == 1 : w.groups.size() == sig.groups.size();
   std::size_t total = 0;
-  const auto sizes = group_sizes(op, total);
-  if (!w.groups.empty() && w.groups != sizes) {
-    fail(field + ".groups", "got " + groups_text(w.groups) + ", " + lang::signature(op).summary +
-                                " has " + groups_text(sizes));
+  for (std::size_t g = 0; g < sig.groups.size(); ++g) {
+    total += sig.groups[g].size();
+    same_groups = same_groups && (w.groups.empty() || w.groups[g] == sig.groups[g].size());
+  }
+  if (!same_groups) {
+    fail("groups", "got " + groups_text(w.groups) + ", " + sig.summary + " has " +
+                       group_sizes_text(sig));
   }
   if (w.args.size() != total) {
-    fail(field + ".args", "got " + std::to_string(w.args.size()) + " arguments, " +
-                              lang::signature(op).summary + " takes " + std::to_string(total));
+    fail("args", "got " + std::to_string(w.args.size()) + " arguments, " + sig.summary +
+                     " takes " + std::to_string(total));
   }
-  const std::string args = field + ".args";
-  switch (op) {
-    case lang::Op::kLabelVector:
-    case lang::Op::kLabelNormal:
-    case lang::Op::kLabelContactPt:
-    case lang::Op::kTrackContactPt:
-    case lang::Op::kCreateFrame:
-    case lang::Op::kAssignFrame:
-    case lang::Op::kAssignMode:
-    case lang::Op::kForce:
-    case lang::Op::kVelocity: return frame_and_force_to_idl(op, w, args);
-    case lang::Op::kTime:
-    case lang::Op::kGuardPosition:
-    case lang::Op::kGuardForce:
-    case lang::Op::kGuardAcceleration:
-    case lang::Op::kMove:
-    case lang::Op::kSlide:
-    case lang::Op::kPivot: return guard_and_motion_to_idl(op, w, args);
-    default: return effector_and_extension_to_idl(op, w, args);
-  }
+  // lang::Op lists the frame and force constructs (B.1, B.2), then guards and motions, then
+  // the rest.
+  if (op <= lang::Op::kVelocity) return frame_and_force_to_idl(op, w);
+  if (op <= lang::Op::kPivot) return guard_and_motion_to_idl(op, w);
+  return effector_and_extension_to_idl(op, w);
 }
 
-msg::CommandArgs ping_to_idl(const transport::WireCommand& w, const std::string& field) {
-  if (!w.groups.empty() && w.groups != std::vector<std::uint32_t>{static_cast<std::uint32_t>(w.args.size())}) {
-    fail(field + ".groups", "got " + groups_text(w.groups) + ", Ping takes one group");
+msg::CommandArgs ping_to_idl(const transport::WireCommand& w) {
+  const std::vector<std::uint32_t> one_group{static_cast<std::uint32_t>(w.args.size())};
+  if (!w.groups.empty() && w.groups != one_group) {
+    fail("groups", "got " + groups_text(w.groups) + ", Ping takes one group");
   }
   if (w.args.empty() || w.args.size() > 2) {
-    fail(field + ".args", "got " + std::to_string(w.args.size()) +
-                              " arguments, Ping (number[, payload]) takes 1 or 2");
+    fail("args", "got " + std::to_string(w.args.size()) +
+                     " arguments, Ping (number[, payload]) takes 1 or 2");
   }
-  ArgReader r(w, field + ".args.ping");
+  ArgReader r(w, "ping");
   msg::Ping ping;
   ping.number(r.number("number"));
   ping.payload(r.payload("payload"));
@@ -473,7 +467,7 @@ CommandArg text_arg(Kind kind, std::string text, std::string frame = "") {
   return a;
 }
 
-CommandArg vector_arg(const msg::Vector& v, const std::string& field) {
+CommandArg vector_arg(const msg::Vector& v, const char* field) {
   CommandArg a;
   switch (v.form()) {
     case msg::VECTOR_LITERAL:
@@ -483,10 +477,11 @@ CommandArg vector_arg(const msg::Vector& v, const std::string& field) {
     case msg::VECTOR_ZERO: return number_arg(v.xyz()[0]);
     case msg::VECTOR_LABEL: return text_arg(Kind::kLabel, v.label());
   }
-  fail(field + ".form", "unknown value " + std::to_string(static_cast<std::uint32_t>(v.form())));
+  fail(std::string(field) + ".form",
+       "unknown value " + std::to_string(static_cast<std::uint32_t>(v.form())));
 }
 
-CommandArg force_vector_arg(const msg::ForceVector& v, const std::string& field) {
+CommandArg force_vector_arg(const msg::ForceVector& v, const char* field) {
   CommandArg a;
   switch (v.form()) {
     case msg::VECTOR_LITERAL:
@@ -494,12 +489,14 @@ CommandArg force_vector_arg(const msg::ForceVector& v, const std::string& field)
       for (const auto& s : v.xyz()) a.scalars.push_back({s.coef(), s.symbol()});
       return a;
     case msg::VECTOR_ZERO: return scalar_arg(v.xyz()[0]);
-    case msg::VECTOR_LABEL: fail(field + ".form", "VECTOR_LABEL: a force vector takes no label");
+    case msg::VECTOR_LABEL:
+      fail(std::string(field) + ".form", "VECTOR_LABEL: a force vector takes no label");
   }
-  fail(field + ".form", "unknown value " + std::to_string(static_cast<std::uint32_t>(v.form())));
+  fail(std::string(field) + ".form",
+       "unknown value " + std::to_string(static_cast<std::uint32_t>(v.form())));
 }
 
-CommandArg feature_arg(msg::FeatureType f, const std::string& field) {
+CommandArg feature_arg(msg::FeatureType f, const char* field) {
   switch (f) {
     case msg::FEATURE_VERTEX: return text_arg(Kind::kWord, "vertex");
     case msg::FEATURE_EDGE: return text_arg(Kind::kWord, "edge");
@@ -508,11 +505,11 @@ CommandArg feature_arg(msg::FeatureType f, const std::string& field) {
   fail(field, "unknown value " + std::to_string(static_cast<std::uint32_t>(f)));
 }
 
-CommandArg selection_arg(const std::array<msg::AxisControl, 6>& selection, const std::string& field) {
+CommandArg selection_arg(const std::array<msg::AxisControl, 6>& selection, const char* field) {
   std::string text;
   for (std::size_t i = 0; i < selection.size(); ++i) {
     if (selection[i] != msg::AXIS_P && selection[i] != msg::AXIS_F) {
-      fail(field + "[" + std::to_string(i) + "]",
+      fail(std::string(field) + "[" + std::to_string(i) + "]",
            "unknown value " + std::to_string(static_cast<std::uint32_t>(selection[i])));
     }
     text += std::string(i > 0 ? "," : "") + (selection[i] == msg::AXIS_F ? "F" : "P");
@@ -520,11 +517,11 @@ CommandArg selection_arg(const std::array<msg::AxisControl, 6>& selection, const
   return text_arg(Kind::kList, text);
 }
 
-std::vector<CommandArg> frame_and_force_from_idl(const msg::CommandArgs& in, const std::string& f) {
+std::vector<CommandArg> frame_and_force_from_idl(const msg::CommandArgs& in) {
   switch (in._d()) {
     case msg::OP_LABEL_VECTOR:
       return {text_arg(Kind::kLabel, in.label_vector().label()),
-              vector_arg(in.label_vector().v(), f + ".label_vector.v")};
+              vector_arg(in.label_vector().v(), "args.label_vector.v")};
     case msg::OP_LABEL_NORMAL: return {text_arg(Kind::kLabel, in.label_normal().label())};
     case msg::OP_LABEL_CONTACT_PT: return {text_arg(Kind::kLabel, in.label_contact_pt().label())};
     case msg::OP_TRACK_CONTACT_PT: return {text_arg(Kind::kLabel, in.track_contact_pt().label())};
@@ -538,44 +535,44 @@ std::vector<CommandArg> frame_and_force_from_idl(const msg::CommandArgs& in, con
     }
     case msg::OP_ASSIGN_FRAME: return {text_arg(Kind::kLabel, in.assign_frame().name())};
     case msg::OP_ASSIGN_MODE:
-      return {selection_arg(in.assign_mode().selection(), f + ".assign_mode.selection")};
+      return {selection_arg(in.assign_mode().selection(), "args.assign_mode.selection")};
     case msg::OP_FORCE:
-      return {force_vector_arg(in.force().f(), f + ".force.f"),
-              force_vector_arg(in.force().tau(), f + ".force.tau")};
+      return {force_vector_arg(in.force().f(), "args.force.f"),
+              force_vector_arg(in.force().tau(), "args.force.tau")};
     case msg::OP_VELOCITY:
-      return {vector_arg(in.velocity().v(), f + ".velocity.v"),
-              vector_arg(in.velocity().omega(), f + ".velocity.omega")};
+      return {vector_arg(in.velocity().v(), "args.velocity.v"),
+              vector_arg(in.velocity().omega(), "args.velocity.omega")};
     default: throw std::logic_error("frame_and_force_from_idl: not a B.1/B.2 construct");
   }
 }
 
-std::vector<CommandArg> motion_and_others_from_idl(const msg::CommandArgs& in, const std::string& f) {
+std::vector<CommandArg> motion_and_others_from_idl(const msg::CommandArgs& in) {
   switch (in._d()) {
     case msg::OP_TIME: return {number_arg(in.time().t_s())};
     case msg::OP_GUARD_POSITION:
-      return {vector_arg(in.guard_position().p(), f + ".guard_position.p"),
-              vector_arg(in.guard_position().o(), f + ".guard_position.o")};
+      return {vector_arg(in.guard_position().p(), "args.guard_position.p"),
+              vector_arg(in.guard_position().o(), "args.guard_position.o")};
     case msg::OP_GUARD_FORCE:
-      return {force_vector_arg(in.guard_force().f(), f + ".guard_force.f"),
-              force_vector_arg(in.guard_force().tau(), f + ".guard_force.tau")};
+      return {force_vector_arg(in.guard_force().f(), "args.guard_force.f"),
+              force_vector_arg(in.guard_force().tau(), "args.guard_force.tau")};
     case msg::OP_GUARD_ACCELERATION:
-      return {vector_arg(in.guard_acceleration().a(), f + ".guard_acceleration.a"),
-              vector_arg(in.guard_acceleration().alpha(), f + ".guard_acceleration.alpha")};
+      return {vector_arg(in.guard_acceleration().a(), "args.guard_acceleration.a"),
+              vector_arg(in.guard_acceleration().alpha(), "args.guard_acceleration.alpha")};
     case msg::OP_MOVE:
-      return {vector_arg(in.move().p(), f + ".move.p"), vector_arg(in.move().o(), f + ".move.o")};
-    case msg::OP_SLIDE: return {vector_arg(in.slide().p(), f + ".slide.p")};
+      return {vector_arg(in.move().p(), "args.move.p"), vector_arg(in.move().o(), "args.move.o")};
+    case msg::OP_SLIDE: return {vector_arg(in.slide().p(), "args.slide.p")};
     case msg::OP_PIVOT: {
       const auto& c = in.pivot();
-      return {feature_arg(c.feature1(), f + ".pivot.feature1"),
-              feature_arg(c.feature2(), f + ".pivot.feature2"), number_arg(c.dim_m()),
-              vector_arg(c.o(), f + ".pivot.o")};
+      return {feature_arg(c.feature1(), "args.pivot.feature1"),
+              feature_arg(c.feature2(), "args.pivot.feature2"), number_arg(c.dim_m()),
+              vector_arg(c.o(), "args.pivot.o")};
     }
     case msg::OP_GRASP:
       return {text_arg(Kind::kLabel, in.grasp().feature1()),
               text_arg(Kind::kLabel, in.grasp().feature2())};
     case msg::OP_CONTACT:
-      return {feature_arg(in.contact().feature1(), f + ".contact.feature1"),
-              feature_arg(in.contact().feature2(), f + ".contact.feature2")};
+      return {feature_arg(in.contact().feature1(), "args.contact.feature1"),
+              feature_arg(in.contact().feature2(), "args.contact.feature2")};
     case msg::OP_TOLERANCE: {
       const auto& c = in.tolerance();
       return {number_arg(c.eps_p_m()), number_arg(c.eps_o_rad()), number_arg(c.max_guard_p_m()),
@@ -584,36 +581,35 @@ std::vector<CommandArg> motion_and_others_from_idl(const msg::CommandArgs& in, c
     case msg::OP_INSERT: {
       const auto& c = in.insert();
       return {text_arg(Kind::kLabel, c.peg()), text_arg(Kind::kLabel, c.hole()),
-              vector_arg(c.axis(), f + ".insert.axis"), number_arg(c.depth_m()),
+              vector_arg(c.axis(), "args.insert.axis"), number_arg(c.depth_m()),
               number_arg(c.clearance_m()), scalar_arg(c.force())};
     }
     case msg::OP_RELEASE:
     case msg::OP_FREE_SPACE: return {};
-    default: throw std::logic_error("motion_and_others_from_idl: not a B.2-B.4/extension construct");
+    default: throw std::logic_error("motion_and_others_from_idl: not a B.2-B.4/extension op");
   }
 }
 
 }  // namespace
 
-msg::Command to_idl(const transport::WireCommand& w, const std::string& field) {
+msg::Command to_idl(const transport::WireCommand& w) {
   msg::Command out;
   out.seq(w.seq);
   lang::Op op{};
   if (w.op == kPingOp) {
-    out.args(ping_to_idl(w, field));
+    out.args(ping_to_idl(w));
   } else if (lang::op_from_name(w.op, op)) {
-    out.args(construct_to_idl(op, w, field));
+    out.args(construct_to_idl(op, w));
   } else {
-    fail(field + ".op", "unknown construct '" + w.op + "'");
+    fail("op", "unknown construct '" + w.op + "'");
   }
   return out;
 }
 
-transport::WireCommand from_idl(const msg::Command& c, const std::string& field) {
+transport::WireCommand from_idl(const msg::Command& c) {
   transport::WireCommand w;
   w.seq = c.seq();
   const msg::CommandArgs& in = c.args();
-  const std::string args = field + ".args";
   if (in._d() == msg::OP_PING) {
     w.op = kPingOp;
     w.args.push_back(number_arg(in.ping().number()));
@@ -621,15 +617,15 @@ transport::WireCommand from_idl(const msg::Command& c, const std::string& field)
     return w;
   }
   if (static_cast<std::uint32_t>(in._d()) >= static_cast<std::uint32_t>(lang::kOpCount)) {
-    fail(args, "unknown construct " + std::to_string(static_cast<std::uint32_t>(in._d())));
+    fail("args", "unknown construct " + std::to_string(static_cast<std::uint32_t>(in._d())));
   }
   const auto op = static_cast<lang::Op>(in._d());
   w.op = lang::op_name(op);
-  w.args = in._d() <= msg::OP_VELOCITY ? frame_and_force_from_idl(in, args)
-                                       : motion_and_others_from_idl(in, args);
-  std::size_t total = 0;
-  const auto sizes = group_sizes(op, total);
-  if (sizes.size() > 1) w.groups = sizes;  // one group: empty, as lang::to_wire writes it
+  w.args = in._d() <= msg::OP_VELOCITY ? frame_and_force_from_idl(in)
+                                       : motion_and_others_from_idl(in);
+  if (const auto& groups = lang::signature(op).groups; groups.size() > 1) {
+    for (const auto& g : groups) w.groups.push_back(static_cast<std::uint32_t>(g.size()));
+  }  // one group: empty, as lang::to_wire writes it
   return w;
 }
 

@@ -167,7 +167,7 @@ TEST(ConvertCommands, RandomCommandsOfEveryConstructRoundTripBitForBit) {
       lang::Command c = lang::testing::random_command(rng, static_cast<lang::Op>(op));
       c.seq = rng();
       const transport::WireCommand w = lang::to_wire(c);
-      const auto back = lang::from_wire(from_idl(to_idl(w, "c"), "c"));
+      const auto back = lang::from_wire(from_idl(to_idl(w)));
       ASSERT_TRUE(back.ok()) << lang::print(c) << ": " << back.error;
       ASSERT_TRUE(lang::equivalent(c, *back.value)) << lang::print(c);
     }
@@ -177,9 +177,9 @@ TEST(ConvertCommands, RandomCommandsOfEveryConstructRoundTripBitForBit) {
 TEST(ConvertCommands, TheZeroShorthandKeepsItsFormAndItsSign) {
   auto w = wire_of("Slide (0)");
   w.args[0].scalars[0].coef = -0.0;
-  const auto typed = to_idl(w, "c");
+  const auto typed = to_idl(w);
   EXPECT_EQ(typed.args().slide().p().form(), msg::VECTOR_ZERO);
-  const auto back = from_idl(typed, "c");
+  const auto back = from_idl(typed);
   ASSERT_EQ(back.args.at(0).kind, transport::CommandArg::Kind::kScalar);
   EXPECT_TRUE(std::signbit(back.args[0].scalars.at(0).coef));
 }
@@ -189,15 +189,15 @@ TEST(ConvertCommands, PingCarriesItsNumberAndAnOptionalPayload) {
   ping.op = "Ping";
   ping.args.resize(1);
   ping.args[0].scalars = {{3, ""}};
-  auto typed = to_idl(ping, "c");
+  auto typed = to_idl(ping);
   EXPECT_EQ(typed.args().ping().number(), 3.0);
-  auto back = from_idl(typed, "c");
+  auto back = from_idl(typed);
   EXPECT_EQ(back.op, "Ping");
   ASSERT_EQ(back.args.size(), 1u);
   ping.args.resize(2);
   ping.args[1].kind = transport::CommandArg::Kind::kWord;
   ping.args[1].text = "xxxx";
-  back = from_idl(to_idl(ping, "c"), "c");
+  back = from_idl(to_idl(ping));
   ASSERT_EQ(back.args.size(), 2u);
   EXPECT_EQ(back.args[1].text, "xxxx");
 }
@@ -208,7 +208,7 @@ TEST(ConvertCommands, ValuesTheLanguageRejectsTravelForTheWorkcellToJudge) {
   auto w = wire_of("Force (<0, 0, -F_slide>, 0)");
   w.args[0].scalars[0].coef = std::numeric_limits<double>::quiet_NaN();
   w.args[0].scalars[2].symbol = "F_magic";
-  const auto back = from_idl(to_idl(w, "c"), "c");
+  const auto back = from_idl(to_idl(w));
   EXPECT_TRUE(std::isnan(back.args[0].scalars[0].coef));
   EXPECT_EQ(back.args[0].scalars[2].symbol, "F_magic");
   EXPECT_THAT(lang::from_wire(back).error, HasSubstr("not a finite number"));
@@ -227,7 +227,10 @@ TEST(ConvertCommandErrors, WhatTheIdlCannotCarryIsRejectedNamingTheFieldAndTheVa
 
   auto symbol = wire_of("Slide (<0, 0.05, 0>)");
   symbol.args[0].scalars[1].symbol = "F_push";
-  EXPECT_THAT(to_idl_error(stream_of({symbol})), HasSubstr("CommandStream.commands[0].args.slide.p: expected"));
+  EXPECT_THAT(to_idl_error(stream_of({symbol})),
+              HasSubstr("CommandStream.commands[0].args.slide.p: expected <x, y, z> of numbers, "
+                        "the zero vector 0 or a vector label without a frame, got the vector "
+                        "<0, 0.05*F_push, 0>"));
 
   auto shorthand = wire_of("Slide (0)");
   shorthand.args[0].scalars[0].coef = 0.5;
@@ -251,6 +254,14 @@ TEST(ConvertCommandErrors, ArgumentCountsAndGroupsMustBeTheConstructs) {
   groups.groups = {1, 2, 1};
   EXPECT_THAT(to_idl_error(stream_of({groups})),
               HasSubstr("CommandStream.commands[0].groups: got {1, 2, 1}, Pivot (<feature1>, <feature2>; <dim>; o) has {2, 1, 1}"));
+  groups.groups.clear();  // empty groups mean one group: not Pivot's three
+  EXPECT_THAT(to_idl_error(stream_of({groups})), HasSubstr("commands[0].groups: got {}, Pivot"));
+  try {
+    to_idl(few);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "args: got 1 arguments, Move (p, o) takes 2");  // relative to the command
+  }
   auto one_group = wire_of("Slide (<0, 0.05, 0>)");
   one_group.groups = {1};  // the explicit form of one group decodes as the empty one
   EXPECT_NO_THROW(to_idl(stream_of({one_group})));
