@@ -314,8 +314,9 @@ UnpackedStream unpack_stream_body(const std::vector<std::uint8_t>& bytes) {
 
 std::string packing_error(const CommandStream& stream) {
   const auto over = [](const std::string& field, std::size_t n, std::size_t bound) {
-    return n <= bound ? std::string() : field + ": " + std::to_string(n) +
-                                            " elements exceed the bound of " + std::to_string(bound);
+    if (n <= bound) return std::string();
+    return field + ": " + std::to_string(n) + " elements exceed the bound of " +
+           std::to_string(bound);
   };
   std::string e = over("commands", stream.commands.size(), kMaxCommandsPerMessage);
   for (std::size_t i = 0; i < stream.commands.size() && e.empty(); ++i) {

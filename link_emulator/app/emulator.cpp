@@ -69,7 +69,9 @@ void Emulator::run_once(const Deliver& deliver, double max_wait_s) {
   if (!due.empty()) {
     lock.unlock();
     // Decoded on the far side, outside the lock.
-    for (const auto& [direction, frame] : due) deliver(direction, transport::from_link_frame(frame));
+    for (const auto& [direction, frame] : due) {
+      deliver(direction, transport::from_link_frame(frame));
+    }
     return;  // come straight back: more may have become due while publishing
   }
   double wait_s = max_wait_s;
