@@ -80,9 +80,11 @@ transport::CommandStream stream_of(std::vector<transport::WireCommand> commands)
   return s;
 }
 
-std::string to_idl_error(const transport::CommandStream& s) {
+// The message of the std::invalid_argument that `convert` throws ("" and a failure if none).
+template <typename F>
+std::string error_of(F convert) {
   try {
-    to_idl(s);
+    convert();
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -90,15 +92,8 @@ std::string to_idl_error(const transport::CommandStream& s) {
   return "";
 }
 
-std::string from_idl_error(const msg::CommandStream& s) {
-  try {
-    from_idl(s);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted";
-  return "";
-}
+std::string to_idl_error(const transport::CommandStream& s) { return error_of([&] { to_idl(s); }); }
+std::string from_idl_error(const msg::CommandStream& s) { return error_of([&] { from_idl(s); }); }
 
 // Through the generated CDR serialiser and back, as a DDS reader gets it.
 msg::CommandStream through_cdr(const msg::CommandStream& m) {
@@ -256,12 +251,8 @@ TEST(ConvertCommandErrors, ArgumentCountsAndGroupsMustBeTheConstructs) {
               HasSubstr("CommandStream.commands[0].groups: got {1, 2, 1}, Pivot (<feature1>, <feature2>; <dim>; o) has {2, 1, 1}"));
   groups.groups.clear();  // empty groups mean one group: not Pivot's three
   EXPECT_THAT(to_idl_error(stream_of({groups})), HasSubstr("commands[0].groups: got {}, Pivot"));
-  try {
-    to_idl(few);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "args: got 1 arguments, Move (p, o) takes 2");  // relative to the command
-  }
+  EXPECT_EQ(error_of([&] { to_idl(few); }),
+            "args: got 1 arguments, Move (p, o) takes 2");  // relative to the command
   auto one_group = wire_of("Slide (<0, 0.05, 0>)");
   one_group.groups = {1};  // the explicit form of one group decodes as the empty one
   EXPECT_NO_THROW(to_idl(stream_of({one_group})));
@@ -332,20 +323,11 @@ TEST(Convert, OversizedSequencesAndUnknownEnumsAreRejectedNamingTheField) {
   EXPECT_EQ(to_idl_error(many), "CommandStream.commands: 129 elements exceed the IDL bound of 128");
   msg::CommandStreamFrame frame;
   frame.body().resize(transport::kMaxStreamBodyBytes + 1);
-  try {
-    from_idl(frame);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "CommandStreamFrame.body: 32769 elements exceed the IDL bound of 32768");
-  }
+  EXPECT_EQ(error_of([&] { from_idl(frame); }),
+            "CommandStreamFrame.body: 32769 elements exceed the IDL bound of 32768");
   auto status = to_idl(transport::CommandStatus{});
   status.state(9);
-  try {
-    from_idl(status);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "CommandStatus.state: unknown value 9");
-  }
+  EXPECT_EQ(error_of([&] { from_idl(status); }), "CommandStatus.state: unknown value 9");
 }
 
 TEST(LinkFrameSize, IsTheCdrSizeOfTheHeaderAndThePackedBody) {
@@ -385,12 +367,8 @@ TEST(LinkFrameSize, EqualsTheCdrSizeForEveryOtherTopic) {
 TEST(LinkFrameSize, AStreamBeyondTheCodecsBoundsIsRefusedNamingTheField) {
   auto s = stream_of({wire_of("Slide (<0, 0.05, 0>)")});
   s.commands[0].args[0].scalars.resize(transport::kMaxScalarsPerArg + 1);
-  try {
-    link_frame_size(transport::Message{s});
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "CommandStream.commands[0].args[0].scalars: 7 elements exceed the bound of 6");
-  }
+  EXPECT_EQ(error_of([&] { link_frame_size(transport::Message{s}); }),
+            "CommandStream.commands[0].args[0].scalars: 7 elements exceed the bound of 6");
 }
 
 }  // namespace
