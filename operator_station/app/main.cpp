@@ -137,7 +137,7 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
     for (const auto& message : endpoint.take()) {
       arrivals.record(message, clock.now_s());
       if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
-        downlink_bytes += tp::dds::serialized_size(message);
+        downlink_bytes += tp::dds::link_frame_size(message);
       }
       if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
       if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
     in = load_inputs(s);
     if (in.program || in.scenario) {
       station = tp::station::make_station(in.scenario ? *in.scenario : tp::scenario::Scenario{}, in.program,
-                                          tp::station::options_for(s.policy, in.link, &tp::dds::serialized_size));
+                                          tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "operator_station: %s\n", e.what());

@@ -156,7 +156,7 @@ struct Driven {
 Driven drive(const scenario::Scenario& s, const std::string& link) {
   const auto profile = link::load_profile(std::string(TELEPROG_SOURCE_DIR "/configs/links/") + link + ".yaml");
   Driven d;
-  d.station = station::make_station(s, std::nullopt, station::options_for("teleprogramming", profile, &dds::serialized_size));
+  d.station = station::make_station(s, std::nullopt, station::options_for("teleprogramming", profile, &dds::link_frame_size));
   InProcessRig rig(s, profile, *d.station);
   d.finished = rig.run(300);
   d.errors = rig.errors();

@@ -20,7 +20,7 @@ double state_period_s(const link::LinkProfile& p) {
 
 struct InProcessRig::Parts {
   Parts(const link::LinkProfile& profile, std::uint64_t seed)
-      : clock(0.0), channel(profile, seed, clock, &dds::serialized_size) {}
+      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size) {}
   time::SimulatedClock clock;
   link::InMemoryLink channel;
 };
@@ -54,7 +54,7 @@ bool InProcessRig::tick() {
   transport::Endpoint& to_workcell = parts_->channel.workcell();
   const double now_s = parts_->clock.now_s();
   for (const auto& m : to_station.take()) {
-    downlink_bytes_ += dds::serialized_size(m);
+    downlink_bytes_ += dds::link_frame_size(m);
     // As the station process does: start once a workcell state came through the link.
     link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
     station_.receive(m, now_s);

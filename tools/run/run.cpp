@@ -23,7 +23,7 @@ namespace {
 
 station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
                               const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::serialized_size));
+  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::link_frame_size));
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
