@@ -1,7 +1,9 @@
-# Unit tests mirror the source folders; integration tests run the real executables.
+# The tests mirror the source folders (tests/common/lang tests common/lang, ...); integration/ runs
+# the real executables.
 add_subdirectory(common)
-foreach(dir robot lang link dds world slave station session operator app trajectory cmdgen supervisor interpreter workcell_app run workcell integration)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(idl)
+add_subdirectory(link_emulator)
+add_subdirectory(operator_station)
+add_subdirectory(remote_workcell)
+add_subdirectory(tools)
+add_subdirectory(integration)

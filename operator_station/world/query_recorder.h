@@ -1,6 +1,6 @@
 #pragma once
 // A recorder of the World's narrow-phase distance queries, for benchmarks that time the same FCL
-// calls bare, for the same pairs at the same poses (tests/world/bench_timing.h). The World holds
+// calls bare, for the same pairs at the same poses (tests/operator_station/world/bench_timing.h). The World holds
 // only a pointer to it (World::set_query_recorder; null, the default: nothing is recorded).
 //
 //   world::QueryRecorder recorder;

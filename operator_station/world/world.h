@@ -34,7 +34,7 @@
 // order, the objects where they now are, the same riders, MO and lists) would be: the next step
 // rebuilds the monitored pairs and evaluates every one afresh (parked bounds and heap keys belong
 // to the old configuration; one full evaluation costs what a new World's first step costs), and
-// every step result is then the same bit for bit (tests/world/world_configuration_test.cpp).
+// every step result is then the same bit for bit (tests/operator_station/world/world_configuration_test.cpp).
 
 #include "common/geometry/displacement.h"
 #include "operator_station/world/data.h"

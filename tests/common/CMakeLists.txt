@@ -5,3 +5,7 @@ tp_gtest(tp_common_tests
           transport/command_codec_test.cpp transport/link_frame_test.cpp
   DEPS tp_geometry tp_time tp_config tp_transport tp_log
   LABELS unit)
+add_subdirectory(robot)
+add_subdirectory(lang)
+add_subdirectory(scenario)
+add_subdirectory(link_profile)

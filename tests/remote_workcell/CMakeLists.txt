@@ -1,0 +1,3 @@
+foreach(dir control sim interpreter app)
+  add_subdirectory(${dir})
+endforeach()
