@@ -36,7 +36,7 @@ if(TELEPROG_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# Libraries, in dependency order (ARCHITECTURE.md §2; dependencies point one way only).
+# Libraries, in dependency order (docs/architecture.md §3; dependencies point one way only).
 add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(link_emulator)

@@ -1,4 +1,4 @@
-# common: depends on nothing of ours (ARCHITECTURE.md §2). One target per folder.
+# common: depends on nothing of ours (docs/architecture.md §3). One target per folder.
 add_subdirectory(log)
 add_subdirectory(geometry)
 add_subdirectory(time)

@@ -1,4 +1,4 @@
-# Algorithm libraries depend on common only; app wires in dds (ARCHITECTURE.md §2).
+# Algorithm libraries depend on common only; app wires in dds (docs/architecture.md §3).
 foreach(dir world slave contact filter master trajectory cmdgen supervisor session operator app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -17,7 +17,7 @@
 # Geometry: table top z = 0.07; flange down, 0.145 m above the block's centre when grasping
 # (fingers across y, closing 18.75 mm above the block's bottom). Wall face x = 0.71 (model),
 # 0.72 (truth); the block ends against the true wall at x = 0.695, y = -0.20.
-# Run: teleprog run --scenario scenarios/corner_slide.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/corner_slide.yaml --link configs/links/earth_moon.yaml
 name: corner_slide
 description: Live session - slide a block into the table/wall corner (wall 10 mm farther in truth) and along it
 robot:

@@ -16,7 +16,7 @@
 # 0.15125 m below the flange close 25 mm above the support (flange 0.14625 m above the peg's
 # centre, peg bottom 0.17625 m below the flange). Fixture: riser top 0.102, plate top 0.122
 # (model), hole centre (0.73, -0.15), 20 mm deep (its bottom is the riser).
-# Run: teleprog run --scenario scenarios/peg_in_hole.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/peg_in_hole.yaml --link configs/links/earth_moon.yaml
 name: peg_in_hole
 description: Live session - grasp a peg, touch the fixture (12 mm lower in truth), autonomous Insert
 robot:

@@ -15,7 +15,7 @@
 # flange; the fingers (6 cm apart) straddle the block along y and close 18.75 mm above its
 # bottom (flange 0.145 m above the block's centre); the held block's bottom is 0.17 m below the
 # flange. Stand top z = 0.11 (model), 0.098 (truth).
-# Run: teleprog run --scenario scenarios/pick_and_place.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/pick_and_place.yaml --link configs/links/earth_moon.yaml
 name: pick_and_place
 description: Live session - grasp a block, carry it onto a stand (12 mm lower in truth), release
 robot:

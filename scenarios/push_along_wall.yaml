@@ -15,7 +15,7 @@
 # back face (x = 0.635), finger tips 2 cm above the table, the finger's front face 0.01 m ahead of
 # the flange axis. The workcell's contact guard is below the block's sliding friction (see below),
 # and the push preload is small (B.2: F_push on a P axis offsets the command by F_push / k).
-# Run: teleprog run --scenario scenarios/push_along_wall.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/push_along_wall.yaml --link configs/links/earth_moon.yaml
 name: push_along_wall
 description: Live session - push a block 8 cm along a wall (block 8 mm farther in truth)
 robot:

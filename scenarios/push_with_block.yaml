@@ -13,7 +13,7 @@
 # (0.66, -0.15), its back face at x = 0.635; flange down, 0.145 m above A's centre when grasping.
 # The workcell's contact guard is below B's sliding friction (0.3 x 0.4 kg x 9.81 = 1.2 N) and the
 # push preload is small (as in push_along_wall.yaml).
-# Run: teleprog run --scenario scenarios/push_with_block.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/push_with_block.yaml --link configs/links/earth_moon.yaml
 name: push_with_block
 description: Live session - push a block 4 cm with a held block (pushed block 8 mm farther in truth)
 robot:

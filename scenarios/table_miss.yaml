@@ -2,7 +2,9 @@
 # but in truth the table stands 12 cm lower, beyond the program's maximum guarded displacement
 # (Tolerance: 3 cm). The workcell's guarded approach travels its maximum displacement without
 # meeting F_contact, stops, reports "guard not met", discards the rest of the teleprogram and
-# waits for the operator. Run with scenarios/table_touch.tp.
+# waits for the operator. The run sends scenarios/table_touch.tp (`program:` below) and fails, as
+# it should: the report names the failed guarded move.
+# Run: build/bin/teleprog run --scenario scenarios/table_miss.yaml --link configs/links/earth_moon.yaml
 name: table_miss
 description: Table 12 cm lower than modelled; the guarded approach fails and is reported
 program: table_touch.tp   # the written teleprogram a run sends (no live plan)

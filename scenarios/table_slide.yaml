@@ -7,7 +7,7 @@
 # In truth the table is 2 mm lower than modelled: the generated guarded move absorbs it (its
 # maximum overtravel is 2 x the 2 mm model uncertainty, App. B.5) and the contact reports the
 # sensed table pose, which corrects the model once the tool has lifted off.
-# Run: teleprog run --scenario scenarios/table_slide.yaml --link configs/links/lan.yaml
+# Run: build/bin/teleprog run --scenario scenarios/table_slide.yaml --link configs/links/lan.yaml
 # (the scenario has a plan: and no --program is given, so the live session runs).
 name: table_slide
 description: Live session - guarded approach to the table, 5 cm slide, lift off (commands generated)

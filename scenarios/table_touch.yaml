@@ -3,7 +3,9 @@
 # moves on. The model places the table top at z = 0.07 m; in truth it is 8 mm lower, which the
 # guarded approach absorbs within its maximum guarded displacement (App. B.5): the command
 # succeeds where a pure position move would have stopped short of the surface.
-# Program: scenarios/table_touch.tp (what a teleoperator produced for this task).
+# Program: scenarios/table_touch.tp (what a teleoperator produced for this task; named by
+# `program:` below).
+# Run: build/bin/teleprog run --scenario scenarios/table_touch.yaml --link configs/links/earth_moon.yaml
 name: table_touch
 description: Guarded approach to a table 8 mm lower than modelled, slide, lift off
 program: table_touch.tp   # the written teleprogram a run sends (no live plan)

@@ -20,7 +20,7 @@
 # out (x >= 0.72 m at these heights) its elbow is nearly stretched and the joint-tracking safety
 # trips under the pivot's contact force; a flange tilt about y instead would take joint 5 past its
 # 100 degree limit.
-# Run: teleprog run --scenario scenarios/tumble.yaml --link configs/links/earth_moon.yaml
+# Run: build/bin/teleprog run --scenario scenarios/tumble.yaml --link configs/links/earth_moon.yaml
 name: tumble
 description: Live session - tumble a held block edge/face -> face/face -> edge/face -> face/face on a plate 12 mm lower in truth
 robot:

@@ -1,5 +1,5 @@
 #pragma once
-// A scenario file (ARCHITECTURE.md §4) as plain description structs, for the remote workcell:
+// A scenario file (docs/architecture.md §7) as plain description structs, for the remote workcell:
 // the robot file, the operator's *model* of the objects (`scene:`, schema docs/scene_schema.md,
 // the same field names as operator_station/world/scene.cpp), the remote *truth* (pose offsets of
 // modelled objects, objects the model lacks, modelled objects that are absent), and the

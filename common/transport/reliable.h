@@ -1,5 +1,5 @@
 #pragma once
-// Exactly-once, in-order delivery of commands over a lossy link (ARCHITECTURE.md §1; the role
+// Exactly-once, in-order delivery of commands over a lossy link (docs/architecture.md §1; the role
 // CCSDS COP-1 plays on real space links): the station numbers every command, the workcell
 // acknowledges cumulatively (CommandStatus::ack_seq), and unacknowledged stream messages are
 // resent after a timeout derived from the link's round trip. Plain step objects: no clock inside.

@@ -24,7 +24,7 @@ struct EndpointOptions {
   std::function<void(transport::Message&&)> on_message;
 };
 
-/// Topics each role publishes and subscribes (ARCHITECTURE.md §1).
+/// Topics each role publishes and subscribes (docs/architecture.md §1).
 std::vector<transport::Topic> topics_of(transport::Direction direction);
 
 /// One DDS participant on one domain with a writer per published topic and a reader per

@@ -1,6 +1,7 @@
 # The scene schema's example (docs/scene_schema.md, "Convex pieces"): a non-convex L-bracket
-# mesh with its convex decomposition, on a table. Check it with:
-#   teleprog world check scenarios/examples/bracket_example.yaml
+# mesh with its convex decomposition, on a table. For `teleprog world check` only (it has no
+# plan and no program, so `teleprog run` refuses it):
+#   build/bin/teleprog world check scenarios/examples/bracket_example.yaml
 name: bracket_example
 description: A concave mesh (L-bracket, OBJ in millimetres) with declared convex pieces
 robot:

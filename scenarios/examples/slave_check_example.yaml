@@ -1,6 +1,8 @@
 # Example scenario with the robot placed in it, for `teleprog world check FILE`: the PUMA 560 at the
 # world origin with its gripper pointing down 2 mm above a tall block on a table (the fingers
 # straddle the block, 10 mm from each side). Units: metres, radians (Paul RPY).
+# For `teleprog world check` only (no plan or program: `teleprog run` refuses it):
+#   build/bin/teleprog world check scenarios/examples/slave_check_example.yaml
 robot:
   file: ../../configs/robots/puma560.yaml     # relative to this file
   base_pose: {xyz_m: [0.0, 0.0, 0.0]}          # X_WB

@@ -1,5 +1,7 @@
 # Example scene for `teleprog world check`: a table, a wall standing on it and a block resting on
 # the table (face/face contact at epsilon = 0.1 mm). Units: metres, radians (Paul RPY).
+# For `teleprog world check` only (a scene without robot, plan or program: `teleprog run`
+# refuses it):  build/bin/teleprog world check scenarios/examples/world_check_example.yaml
 scene:
   objects:
     - name: table

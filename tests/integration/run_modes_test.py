@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The table_touch teleprogram and the table_slide live session run distributed (the three real executables over DDS, on
 a short-delay link) and in-process (simulated clock): both succeed and their task times agree
-within 10 % (ARCHITECTURE.md §3: reports compare directly across modes)."""
+within 10 % (docs/architecture.md §4: reports compare directly across modes)."""
 import argparse
 import json
 import os

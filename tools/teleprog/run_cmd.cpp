@@ -1,5 +1,5 @@
 // teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
-//              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
+//              [--mode distributed|in-process] [--seed N] [--report R.json] [--commands-out C.txt]
 //              [--log-level debug]
 #include "common/log/log.h"
 #include "tools/run/run.h"
@@ -29,7 +29,7 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
       ->check(CLI::IsMember({"in-process", "distributed"}));
   run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)");
-  run->add_option("--report", args->report, "Report JSON (docs/report_schema.md)")->required();
+  run->add_option("--report", args->report, "Write the report JSON here (docs/report_schema.md)");
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
       ->check(CLI::PositiveNumber);
@@ -41,9 +41,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->callback([args] {
     teleprog::log::set_level(args->log_level);
     const auto report = teleprog::run::run_scenario(args->options);
-    teleprog::station::write_report(args->report, report);
     std::fputs(teleprog::station::summary_text(report).c_str(), stdout);
-    std::printf("  report: %s\n", args->report.c_str());
+    if (!args->report.empty()) {
+      teleprog::station::write_report(args->report, report);
+      std::printf("  report: %s\n", args->report.c_str());
+    }
     teleprog::cli::set_exit_code(report.summary.success ? 0 : 1);
   });
 });

@@ -64,7 +64,7 @@ world::Contact contact_W(FeatureType t1, int i1, FeatureType t2, int i2, Contact
   return c;
 }
 
-// What LiveSession::cycle hands the generator.
+// What StationSession::step hands the generator.
 Sample handed_over(const WorldStep& w, const Pose& X_WB) {
   const Pose X_BW = X_WB.inverse();
   Sample s;

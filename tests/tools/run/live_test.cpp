@@ -49,7 +49,7 @@ std::string with_table_offset(double dz_m, const std::string& tag) {
   return path;
 }
 
-TEST(LiveSession, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
+TEST(LiveRun, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
   const auto s = scenario::load_scenario(kScenario);
   const geometry::Pose X_WE = session::model_of(s).X_WE0;
   // The workcell's own start (its simulated flange before any step, FK of its q0): the same
@@ -67,7 +67,7 @@ TEST(LiveSession, TheVirtualWristStartsWhereTheWorkcellsFlangeStarts) {
   EXPECT_NEAR(z_max, 0.15125, 1e-9);
 }
 
-TEST(LiveSession, TheLivePlanSucceedsOverLanAndEarthMoonWithEveryGeneratedStreamExecuted) {
+TEST(LiveRun, TheLivePlanSucceedsOverLanAndEarthMoonWithEveryGeneratedStreamExecuted) {
   for (const char* link : {"lan", "earth_moon"}) {
     const std::string out = TELEPROG_BINARY_DIR "/live_test_commands.tp";
     auto o = options(kScenario, link);
@@ -91,7 +91,7 @@ TEST(LiveSession, TheLivePlanSucceedsOverLanAndEarthMoonWithEveryGeneratedStream
   }
 }
 
-TEST(LiveSession, AMissedGuardIsRecoveredByRollbackModelUpdateAndRetry) {
+TEST(LiveRun, AMissedGuardIsRecoveredByRollbackModelUpdateAndRetry) {
   // 10 mm lower than modelled: beyond the guarded move's 4 mm maximum overtravel.
   const std::string path = with_table_offset(-0.010, "miss");
   for (const char* link : {"lan", "earth_moon"}) {
@@ -103,7 +103,7 @@ TEST(LiveSession, AMissedGuardIsRecoveredByRollbackModelUpdateAndRetry) {
   std::remove(path.c_str());
 }
 
-TEST(LiveSession, TheReportCarriesTheVirtualWorldFigures) {
+TEST(LiveRun, TheReportCarriesTheVirtualWorldFigures) {
   const auto r = run_scenario(options(kScenario, "lan"));
   ASSERT_TRUE(r.summary.success) << r.summary.failure_reason;
   ASSERT_TRUE(r.unwanted_collisions && r.max_penetration_m && r.final_pose_error_m && r.final_pose_error_rad);
@@ -115,7 +115,7 @@ TEST(LiveSession, TheReportCarriesTheVirtualWorldFigures) {
   EXPECT_LT(*r.final_pose_error_rad, 0.05);
 }
 
-TEST(LiveSession, AMoveOutOfTheArmsReachIsRefusedAndTheFailedStepSaysWhy) {
+TEST(LiveRun, AMoveOutOfTheArmsReachIsRefusedAndTheFailedStepSaysWhy) {
   // table_slide.yaml with its first target 1.2 m in front of the robot, beyond the PUMA's reach
   // (~0.86 m to the wrist centre); the tool itself is free all the way there.
   std::ifstream in(kScenario);
@@ -138,7 +138,7 @@ TEST(LiveSession, AMoveOutOfTheArmsReachIsRefusedAndTheFailedStepSaysWhy) {
   EXPECT_EQ(r.max_penetration_m.value_or(1), 0.0);
 }
 
-TEST(LiveSession, SameSeedGivesTheSameReportWallTimeAside) {
+TEST(LiveRun, SameSeedGivesTheSameReportWallTimeAside) {
   auto a = run_scenario(options(kScenario, "leo_tdrss"));
   auto b = run_scenario(options(kScenario, "leo_tdrss"));
   a.wall_time_s = b.wall_time_s = 0;
@@ -169,7 +169,7 @@ double table_top_z(const session::StationSession& session) {
   return table ? table->X_WO.translation().z() + 0.025 : 0.0;  // box 0.05 m high
 }
 
-TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
+TEST(LiveRun, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
   const auto s = scenario::load_scenario(kScenario);
   EXPECT_NEAR(session::model_of(s).scene.find("table")->X_WO.translation().z() + 0.025, 0.07, 1e-12);
   const Driven d = drive(s, "lan");
@@ -183,7 +183,7 @@ TEST(LiveSession, TheSensedTablePoseCorrectsTheModelOnceTheToolHasLiftedOff) {
   EXPECT_NEAR(table_top_z(session), 0.068, 1e-4);
 }
 
-TEST(LiveSession, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableWhereItWasSensed) {
+TEST(LiveRun, RollbackPutsTheVirtualWristWhereTheWorkcellStoppedAndTheTableWhereItWasSensed) {
   const std::string path = with_table_offset(-0.010, "model");
   const auto s = scenario::load_scenario(path);
   const Driven d = drive(s, "earth_moon");
