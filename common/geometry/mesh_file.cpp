@@ -426,4 +426,12 @@ MeshData read_mesh_file(const std::string& path, double scale, double weld_relat
                                      : read_stl_file(path, scale, weld_relative_tolerance);
 }
 
+std::string mesh_file_error(const std::string& path, const std::string& reason) {
+  const bool stl = mesh_format_from_path(path) == MeshFormat::kStl;
+  return path + ": " + reason +
+         (stl ? " (STL: faces are the facets in file order and vertices the distinct welded corners in order of first "
+                "use, both from 0)"
+              : "");
+}
+
 }  // namespace teleprog::geometry

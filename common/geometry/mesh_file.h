@@ -77,6 +77,10 @@ MeshData read_obj_file(const std::string& path, double scale = 1.0);
 MeshData read_stl_file(const std::string& path, double scale = 1.0,
                        double weld_relative_tolerance = kDefaultWeldRelativeTolerance);
 
+/// A mesh check's reason about the mesh read from `path`: "PATH: reason", and for an STL file what
+/// its face and vertex numbers count (STL has no numbers of its own).
+std::string mesh_file_error(const std::string& path, const std::string& reason);
+
 /// Reads an OBJ or STL file according to mesh_format_from_path(path).
 /// @throws MeshFileError "PATH: unsupported mesh format '.ply' (expected Wavefront .obj or STL
 /// .stl)", or any error of read_obj_file / read_stl_file.

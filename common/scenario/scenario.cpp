@@ -4,6 +4,7 @@
 #include "common/robot/limits.h"
 
 #include "common/geometry/convex_decomposition.h"
+#include "common/geometry/mesh_check.h"
 #include "common/geometry/mesh_file.h"
 #include "common/geometry/rpy.h"
 
@@ -185,6 +186,13 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir) {
 // The exact convex decomposition of a mesh given without `pieces:` (a convex mesh not declared
 // convex gives its single piece).
 std::vector<Shape> decompose(const Shape& shape, const config::Node& node) {
+  // A broken mesh is named precisely (the face, edge or vertex) before a decomposition trips over it.
+  try {
+    geometry::check_closed_mesh(shape.vertices_m, shape.faces);
+  } catch (const geometry::MeshError& e) {
+    if (shape.mesh_file.empty()) node.fail(e.what());
+    node["file"].fail(geometry::mesh_file_error(shape.mesh_file, e.what()));
+  }
   std::vector<Shape> pieces;
   try {
     for (auto& piece : geometry::convex_decomposition(shape.vertices_m, shape.faces)) {
@@ -201,7 +209,7 @@ std::vector<Shape> decompose(const Shape& shape, const config::Node& node) {
   return pieces;
 }
 
-Object parse_object(const config::Node& o, const std::string& base_dir, bool decompose_concave) {
+Object parse_object(const config::Node& o, const std::string& base_dir) {
   o.check_keys({"name", "shape", "pieces", "pose", "fixed", "movable", "pushable", "friction",
                 "mass_kg"});
   Object obj;
@@ -222,7 +230,7 @@ Object parse_object(const config::Node& o, const std::string& base_dir, bool dec
       obj.pieces.push_back(std::move(piece));
     }
     obj.pieces_given = true;
-  } else if (!obj.shape.convex && decompose_concave) {
+  } else if (!obj.shape.convex) {
     obj.pieces = decompose(obj.shape, o["shape"]);
   }
   obj.fixed = o.optional<bool>("fixed", true);
@@ -456,14 +464,14 @@ RobotSection parse_robot_section(const config::Node& robot, const std::string& b
   return s;
 }
 
-SceneSection parse_scene(const config::Node& scene, const std::string& base_dir, bool decompose) {
+SceneSection parse_scene(const config::Node& scene, const std::string& base_dir) {
   scene.check_keys({"objects", "wanted", "unwanted"});
   SceneSection out;
   const config::Node objects = scene["objects"];
   if (!objects.is_sequence()) objects.fail("expected a list of objects");
   std::set<std::string> names;
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    Object obj = parse_object(objects.at(i), base_dir, decompose);
+    Object obj = parse_object(objects.at(i), base_dir);
     if (!names.insert(obj.name).second) objects.at(i)["name"].fail("duplicate object name '" + obj.name + "'");
     out.objects.push_back(std::move(obj));
   }

@@ -195,11 +195,11 @@ struct SceneSection {
   std::vector<std::pair<std::string, std::string>> wanted, unwanted;  ///< §5.6 collision lists
 };
 
-/// Parses a `scene:` node. With `decompose`, a concave shape given without `pieces` gets its
-/// exact convex decomposition (Object::pieces); without, its pieces stay empty for a builder that
-/// checks the mesh first (the station's B-rep). @throws config::Error at the field (unknown
-/// keys, no objects list, empty or duplicate names, bad shapes or pairs, a failed decomposition).
-SceneSection parse_scene(const config::Node& scene, const std::string& base_dir, bool decompose = true);
+/// Parses a `scene:` node; a concave shape given without `pieces` gets its exact convex
+/// decomposition (Object::pieces), after its mesh passed geometry::check_closed_mesh.
+/// @throws config::Error at the field (unknown keys, no objects list, empty or duplicate names,
+/// bad shapes or pairs, a broken mesh naming its face, edge or vertex, a failed decomposition).
+SceneSection parse_scene(const config::Node& scene, const std::string& base_dir);
 
 struct Scenario {
   std::string source;    ///< the file it came from
@@ -233,7 +233,7 @@ Scenario load_scenario(const std::string& path);
 Scenario scenario_from_node(const config::Node& root, const std::string& base_dir);
 
 /// Individual sections (exposed for tests and for other loaders).
-Object parse_object(const config::Node& node, const std::string& base_dir, bool decompose = true);
+Object parse_object(const config::Node& node, const std::string& base_dir);
 Shape parse_shape(const config::Node& node, const std::string& base_dir);
 geometry::Pose parse_pose(const config::Node& node);  ///< {xyz_m, rpy_rad}, both optional
 Truth parse_truth(const config::Node& node, const std::string& base_dir);

@@ -1,5 +1,6 @@
 #include "operator_station/world/polyhedron.h"
 
+#include "common/geometry/mesh_check.h"
 #include "common/geometry/mesh_file.h"
 
 #include <algorithm>
@@ -22,27 +23,6 @@ std::string fmt_vec(const Vector3& v) {
 std::uint64_t key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
-}
-
-double bbox_diagonal(const std::vector<Vector3>& points) {
-  if (points.empty()) return 0.0;
-  Vector3 lo = points[0], hi = points[0];
-  for (const auto& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return (hi - lo).norm();
-}
-
-// Newell normal (not normalised): twice the area times the unit normal.
-Vector3 newell(const std::vector<Vector3>& v, const std::vector<int>& loop) {
-  Vector3 n = Vector3::Zero();
-  for (std::size_t i = 0; i < loop.size(); ++i) {
-    const Vector3& a = v[loop[i]];
-    const Vector3& b = v[loop[(i + 1) % loop.size()]];
-    n += (a - b).cross(a + b) * 0.5;  // same as Σ a x b, better conditioned
-  }
-  return n;
 }
 
 struct UnionFind {
@@ -234,117 +214,6 @@ struct HullTriangles {
   }
 };
 
-// Every face's unit normal, after checking it: indices in range, no repeated vertex, an area
-// above tol per metre of perimeter, planar within 10 tol. @throws PolyhedronError naming the face.
-std::vector<Vector3> face_normals(const std::vector<Vector3>& vertices,
-                                  const std::vector<std::vector<int>>& loops, double tol) {
-  const int nv = static_cast<int>(vertices.size());
-  std::vector<Vector3> normals;
-  for (std::size_t f = 0; f < loops.size(); ++f) {
-    const auto& loop = loops[f];
-    const std::string face = "face " + std::to_string(f);
-    if (loop.size() < 3) throw PolyhedronError(face + " has fewer than 3 vertices");
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (loop[i] < 0 || loop[i] >= nv) {
-        throw PolyhedronError(face + " refers to vertex " + std::to_string(loop[i]) +
-                              " but there are " + std::to_string(nv) + " vertices");
-      }
-      for (std::size_t j = 0; j < i; ++j) {
-        if (loop[i] == loop[j]) {
-          throw PolyhedronError(face + " repeats vertex " + std::to_string(loop[i]) +
-                                " (degenerate face)");
-        }
-      }
-    }
-    const Vector3 nn = newell(vertices, loop);
-    double perimeter = 0;
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      perimeter += (vertices[loop[(i + 1) % loop.size()]] - vertices[loop[i]]).norm();
-    }
-    const double area = nn.norm() / 2.0;
-    if (area <= tol * perimeter) {
-      throw PolyhedronError(face + " is degenerate (area " + std::to_string(area) +
-                            " m^2: its vertices are collinear or coincide)");
-    }
-    const Vector3 unit = nn.normalized();
-    for (int idx : loop) {
-      const double off = unit.dot(vertices[idx] - vertices[loop[0]]);
-      if (std::abs(off) > 10 * tol) {
-        throw PolyhedronError(face + " is not planar (vertex " + std::to_string(idx) + " is " +
-                              std::to_string(off) + " m off its plane)");
-      }
-    }
-    normals.push_back(unit);
-  }
-  return normals;
-}
-
-// A closed, consistently oriented 2-manifold: every directed edge in one face, its reverse in
-// another, one fan of faces around each vertex. @throws PolyhedronError naming the edge or vertex.
-void check_closed_manifold(const std::vector<Vector3>& vertices, const std::vector<std::vector<int>>& loops) {
-  const int nv = static_cast<int>(vertices.size());
-  std::unordered_map<std::uint64_t, int> half;
-  for (std::size_t f = 0; f < loops.size(); ++f) {
-    const auto& loop = loops[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      const auto ins = half.emplace(key(a, b), static_cast<int>(f));
-      if (!ins.second) {
-        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
-                              " is used in the same direction by faces " +
-                              std::to_string(ins.first->second) + " and " + std::to_string(f) +
-                              ": non-manifold mesh or inconsistent face orientation");
-      }
-    }
-  }
-  std::vector<std::vector<int>> outgoing(nv);
-  for (std::size_t f = 0; f < loops.size(); ++f) {
-    const auto& loop = loops[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      if (!half.count(key(b, a))) {
-        throw PolyhedronError("edge " + std::to_string(a) + "-" + std::to_string(b) +
-                              " belongs to one face only (face " + std::to_string(f) +
-                              "): the mesh is not closed");
-      }
-      outgoing[a].push_back(b);
-    }
-  }
-  // One fan per vertex: walk around v through (v,b) -> face -> previous vertex a -> (v,a).
-  auto prev_in_face = [&](int f, int vtx) {
-    const auto& loop = loops[f];
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (loop[i] == vtx) return loop[(i + loop.size() - 1) % loop.size()];
-    }
-    return -1;
-  };
-  for (int vtx = 0; vtx < nv; ++vtx) {
-    if (outgoing[vtx].empty()) continue;
-    std::size_t count = 0;
-    int b = outgoing[vtx][0];
-    do {
-      const int f = half.at(key(vtx, b));
-      b = prev_in_face(f, vtx);
-      ++count;
-    } while (b != outgoing[vtx][0] && count <= outgoing[vtx].size());
-    if (count != outgoing[vtx].size()) {
-      throw PolyhedronError("vertex " + std::to_string(vtx) + " " + fmt_vec(vertices[vtx]) +
-                            " is non-manifold (its faces form more than one fan)");
-    }
-  }
-}
-
-// Signed volume enclosed by the loops (positive for outward normals).
-double signed_volume(const std::vector<Vector3>& vertices, const std::vector<std::vector<int>>& loops) {
-  double volume = 0;
-  for (const auto& loop : loops) {
-    for (std::size_t i = 1; i + 1 < loop.size(); ++i) {
-      volume += vertices[loop[0]].dot(vertices[loop[i]].cross(vertices[loop[i + 1]])) / 6.0;
-    }
-  }
-  return volume;
-}
-
 // Drops vertices that lie on a straight edge (exactly two neighbours, collinear within 10 tol).
 void drop_straight_edge_vertices(const std::vector<Vector3>& vertices, std::vector<std::vector<int>>& loops,
                                  double tol) {
@@ -417,7 +286,7 @@ Polyhedron Polyhedron::convex_hull(const std::vector<Vector3>& points, bool requ
       throw PolyhedronError("vertex " + std::to_string(i) + " is not finite");
     }
   }
-  const double diag = bbox_diagonal(points);
+  const double diag = geometry::bounding_box_diagonal(points);
   const double tol = std::max(options.relative_tolerance * diag, 1e-15);
   if (diag <= 0.0) throw PolyhedronError("all vertices coincide");
 
@@ -468,23 +337,15 @@ Polyhedron Polyhedron::from_mesh(const std::vector<Vector3>& vertices,
                                  const std::vector<std::vector<int>>& loops_in,
                                  const BuildOptions& options) {
   const int nv = static_cast<int>(vertices.size());
-  for (int i = 0; i < nv; ++i) {
-    if (!vertices[i].allFinite()) throw PolyhedronError("vertex " + std::to_string(i) + " is not finite");
+  geometry::ClosedMesh checked;
+  try {
+    checked = geometry::check_closed_mesh(vertices, loops_in, options.relative_tolerance);
+  } catch (const geometry::MeshError& e) {
+    throw PolyhedronError(e.what());
   }
-  if (loops_in.size() < 4) {
-    throw PolyhedronError("a closed polyhedron needs at least 4 faces, got " +
-                          std::to_string(loops_in.size()));
-  }
-  const double diag = bbox_diagonal(vertices);
-  const double tol = std::max(options.relative_tolerance * diag, 1e-15);
-  const std::vector<Vector3> normals = face_normals(vertices, loops_in, tol);
-  check_closed_manifold(vertices, loops_in);
-  const double volume = signed_volume(vertices, loops_in);
-  if (volume < -tol * diag * diag) {
-    throw PolyhedronError("face normals point inward (signed volume " + std::to_string(volume) +
-                          " m^3); list each face counter-clockwise seen from outside");
-  }
-  if (volume <= tol * diag * diag) throw PolyhedronError("the mesh encloses no volume");
+  const double tol = checked.tolerance_m;
+  const std::vector<Vector3>& normals = checked.normals;
+  const double volume = checked.volume_m3;
 
   std::vector<std::vector<int>> loops =
       options.merge_coplanar ? merge_coplanar(vertices, loops_in, normals, 10 * tol) : loops_in;
@@ -519,7 +380,7 @@ void Polyhedron::finish(double tolerance_m) {
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     Face& face = faces_[f];
     const auto& loop = face.loop;
-    const Vector3 nn = newell(vertices_, loop);
+    const Vector3 nn = geometry::newell_normal(vertices_, loop);
     face.area_m2 = nn.norm() / 2.0;
     face.normal_O = nn.normalized();
     // Area centroid by a triangle fan.
@@ -631,12 +492,7 @@ Polyhedron from_mesh_file(const std::string& path, const geometry::MeshData& mes
   try {
     return Polyhedron::from_mesh(mesh.vertices_m, mesh.faces, options);
   } catch (const PolyhedronError& e) {
-    // STL has no vertex numbers of its own: say what the numbers in the reason count.
-    const std::string note = mesh.format == geometry::MeshFormat::kStl
-                                 ? " (STL: faces are the facets in file order and vertices the "
-                                   "distinct welded corners in order of first use, both from 0)"
-                                 : "";
-    throw PolyhedronError(path + ": " + e.what() + note);
+    throw PolyhedronError(geometry::mesh_file_error(path, e.what()));
   }
 }
 }  // namespace

@@ -29,13 +29,7 @@ Polyhedron mesh_brep(const scenario::Shape& s) {
   try {
     return Polyhedron::from_mesh(s.vertices_m, s.faces);
   } catch (const PolyhedronError& e) {
-    // STL has no vertex numbers of its own: say what the numbers in the reason count.
-    const bool stl = geometry::mesh_format_from_path(s.mesh_file) == geometry::MeshFormat::kStl;
-    fail_at(s.node, "file",
-            s.mesh_file + ": " + e.what() +
-                (stl ? " (STL: faces are the facets in file order and vertices the distinct welded corners in "
-                       "order of first use, both from 0)"
-                     : ""));
+    fail_at(s.node, "file", geometry::mesh_file_error(s.mesh_file, e.what()));
   }
 }
 
@@ -125,8 +119,7 @@ Scene build_scene(const std::vector<scenario::Object>& objects, const std::vecto
 }
 
 Scene load_scene(const config::Node& root, const std::string& base_dir) {
-  // The B-rep checks the mesh before a decomposition would trip over what they name precisely.
-  const scenario::SceneSection s = scenario::parse_scene(root, base_dir, /*decompose=*/false);
+  const scenario::SceneSection s = scenario::parse_scene(root, base_dir);
   return build_scene(s.objects, s.wanted, s.unwanted);
 }
 

@@ -1,5 +1,6 @@
 tp_gtest(tp_common_tests
   SOURCES geometry/rpy_test.cpp geometry/displacement_test.cpp geometry/convex_decomposition_test.cpp
+          geometry/mesh_check_test.cpp
           time/clock_test.cpp
           config/config_test.cpp transport/reliable_test.cpp transport/messages_test.cpp
           transport/command_codec_test.cpp transport/link_frame_test.cpp

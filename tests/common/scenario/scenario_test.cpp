@@ -183,9 +183,17 @@ TEST(Scenario, ANonConvexMeshWithoutPiecesIsDecomposedIntoConvexPieces) {
 
 TEST(Scenario, AnOpenMeshWithoutPiecesIsAnErrorNamingTheShape) {
   EXPECT_EQ(error_of("robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], faces: [[0,2,1],[0,1,3],[0,3,2]]}\n"),
-            "s.yaml:5:14: scene.objects[0].shape: the shape is not convex and its automatic convex "
-            "decomposition failed: convex decomposition: a closed mesh needs at least 4 vertices and 4 "
-            "faces; give its convex pieces in 'pieces'");
+            "s.yaml:5:14: scene.objects[0].shape: a closed polyhedron needs at least 4 faces, got 3");
+}
+
+TEST(Scenario, AMeshWithInwardFacesIsNamedAsSuchBeforeAnyDecomposition) {
+  // The cube with every face listed clockwise seen from outside: the same message as the
+  // station's B-rep gives, at the shape (geometry::check_closed_mesh).
+  const std::string error = error_of(
+      "robot: puma560.yaml\nscene:\n  objects:\n    - name: m\n      shape: {type: mesh, vertices_m: "
+      "[[0,0,0],[1,0,0],[0,1,0],[1,1,0],[0,0,1],[1,0,1],[0,1,1],[1,1,1]], faces: "
+      "[[1,3,2,0],[6,7,5,4],[4,5,1,0],[3,7,6,2],[2,6,4,0],[5,7,3,1]]}\n");
+  EXPECT_EQ(error.rfind("s.yaml:5:14: scene.objects[0].shape: face normals point inward", 0), 0u) << error;
 }
 
 TEST(Scenario, MeshFaceIndexOutOfRangeIsAnError) {
