@@ -19,7 +19,8 @@ enum ProcessFlags : unsigned {
   kDurationFlag = 1u << 3,      ///< --duration
   kPeerTimeoutFlag = 1u << 4,   ///< --peer-timeout
   kReceivedCsvFlag = 1u << 5,   ///< --received-csv
-  kSiteFlags = 0x3Fu,           ///< all of them
+  kSecurityFlag = 1u << 6,      ///< --security
+  kSiteFlags = 0x7Fu,           ///< all of them
 };
 
 inline void add_process_flags(CLI::App& app, ProcessOptions& o, unsigned flags) {
@@ -41,6 +42,13 @@ inline void add_process_flags(CLI::App& app, ProcessOptions& o, unsigned flags) 
   }
   if (flags & kReceivedCsvFlag) {
     app.add_option("--received-csv", o.received_csv, "Write every received message (topic, seq, times) here");
+  }
+  // --- DDS Security (issue 19 item 5) ---
+  if (flags & kSecurityFlag) {
+    app.add_option("--security", o.security_dir,
+                   "DDS Security: authenticate, access-control and encrypt with the credentials in this "
+                   "directory (configs/security/README.md; scripts/make-certs DIR makes a test set)")
+        ->check(CLI::ExistingDirectory);
   }
 }
 

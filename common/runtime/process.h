@@ -20,6 +20,9 @@ struct ProcessOptions {
   double duration_s = 0;                             ///< stop after this long (0: when done or signalled)
   double peer_timeout_s = 30;                        ///< how long to wait for the other processes
   std::string received_csv;                          ///< every received message, one CSV row each
+  /// DDS Security credentials (idl/dds/security.h; scripts/make-certs makes a test set): "" for
+  /// plain DDS.
+  std::string security_dir;
 
   /// The defaults, on `domain_id`.
   static ProcessOptions on_domain(int domain_id) {

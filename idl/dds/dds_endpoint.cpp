@@ -44,6 +44,29 @@ void load_profiles_once(const std::string& file) {
   g_loaded_profiles.insert(file);
 }
 
+// The participant of the profile, with the security plugins' properties when credentials are
+// given. Fast DDS only says "initialization error" when they are refused: name what to check.
+fdds::DomainParticipant* create_participant(const EndpointOptions& o, const std::string& where) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const auto domain = static_cast<fdds::DomainId_t>(o.domain_id);
+  if (!o.security) return factory->create_participant_with_profile(domain, o.participant_profile);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(o.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no participant profile on " + where);
+  }
+  for (const auto& [name, value] : security_properties(*o.security)) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+  fdds::DomainParticipant* participant = factory->create_participant(domain, qos);
+  if (participant == nullptr) {
+    throw std::runtime_error("DDS Security refused the credentials of '" + o.participant_name + "' on " + where +
+                             " (certificate " + o.security->certificate +
+                             "): check that certificate, governance and permissions come from the same CA "
+                             "(scripts/make-certs DIR) and that the permissions name this certificate's subject");
+  }
+  return participant;
+}
+
 // Per-topic machinery, typed once per message alternative.
 struct Channel {
   virtual ~Channel() = default;
@@ -222,9 +245,7 @@ DdsEndpoint::DdsEndpoint(EndpointOptions options) : impl_(std::make_unique<Impl>
   const std::string where = "DDS domain " + std::to_string(o.domain_id) + " (profiles '" +
                             o.profiles_file + "', participant profile '" + o.participant_profile + "')";
   load_profiles_once(o.profiles_file);
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  impl_->participant = factory->create_participant_with_profile(
-      static_cast<fdds::DomainId_t>(o.domain_id), o.participant_profile);
+  impl_->participant = create_participant(o, where);
   if (impl_->participant == nullptr) throw std::runtime_error("cannot create participant on " + where);
   try {
     impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -2,9 +2,11 @@
 // Fast DDS adapter of transport::Endpoint. Fast DDS headers stay in the .cpp (pimpl).
 
 #include "common/transport/transport.h"
+#include "idl/dds/security.h"
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,9 @@ struct EndpointOptions {
   /// When set, every received message is handed here on the DDS listener thread instead of being
   /// queued for take(); used by the link emulator to stamp arrivals without delay.
   std::function<void(transport::Message&&)> on_message;
+  /// DDS Security credentials (idl/dds/security.h): when set, the participant authenticates,
+  /// is access-controlled and encrypts as the signed governance says; none: plain DDS.
+  std::optional<SecurityFiles> security;
 };
 
 /// Topics each role publishes and subscribes (ARCHITECTURE.md §1).

@@ -15,6 +15,7 @@ EndpointOptions site_endpoint(const std::string& participant, const runtime::Pro
   o.publish = topics_of(outgoing);
   o.subscribe = topics_of(incoming);
   o.subscribe.push_back(transport::Topic::kLinkStatistics);
+  if (!process.security_dir.empty()) o.security = security_files(process.security_dir, participant);
   return o;
 }
 

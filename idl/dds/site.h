@@ -11,7 +11,9 @@
 
 namespace teleprog::dds {
 
-/// @throws std::runtime_error when the profiles file cannot be found (runtime::find_project_file).
+/// With `process.security_dir`, the participant's DDS Security credentials from there.
+/// @throws std::runtime_error when the profiles file cannot be found (runtime::find_project_file)
+/// or a credential file is missing (security_files).
 EndpointOptions site_endpoint(const std::string& participant, const runtime::ProcessOptions& process,
                               transport::Direction outgoing);
 

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   std::string stats_csv;
   double stats_period_s = 1.0;
   tp::runtime::ProcessOptions process;
-  tp::runtime::add_process_flags(app, process, tp::runtime::kDdsFlags | tp::runtime::kLogFlags | tp::runtime::kDurationFlag);
+  tp::runtime::add_process_flags(app, process, tp::runtime::kDdsFlags | tp::runtime::kLogFlags | tp::runtime::kDurationFlag |
+                                             tp::runtime::kSecurityFlag);
   app.add_option("--profile,--link", profile_path, "Link profile YAML (configs/links/*.yaml)")->required();
   app.add_option("--domain-a", domain_a, "DDS domain of the station side")->check(CLI::Range(0, 232));
   app.add_option("--domain-b", domain_b, "DDS domain of the workcell side")->check(CLI::Range(0, 232));
@@ -61,6 +62,8 @@ int main(int argc, char** argv) {
     tp::link_emulator::Emulator emulator(*profile, seed, clock, &tp::dds::link_frame_size);
 
     const std::string profiles_file = tp::runtime::find_project_file(process.dds_profile);
+    std::optional<tp::dds::SecurityFiles> security;  // one identity on both domains
+    if (!process.security_dir.empty()) security = tp::dds::security_files(process.security_dir, "link_emulator");
     auto options_for = [&](int domain, Direction incoming, Direction outgoing) {
       tp::dds::EndpointOptions options;
       options.domain_id = domain;
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
       options.publish = tp::dds::topics_of(outgoing);
       options.publish.push_back(Topic::kLinkStatistics);
       options.on_message = [&emulator](tp::transport::Message&& m) { emulator.offer(m); };
+      options.security = security;
       return options;
     };
     tp::dds::DdsEndpoint side_a(options_for(domain_a, Direction::kUplink, Direction::kDownlink));

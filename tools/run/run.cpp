@@ -56,6 +56,12 @@ void stop(pid_t pid) {
   waitpid(pid, &status, 0);
 }
 
+/// The command line with `--security DIR` when the run is secured.
+std::vector<std::string> with_security(const RunOptions& o, std::vector<std::string> args) {
+  if (!o.security_dir.empty()) args.insert(args.end(), {"--security", o.security_dir});
+  return args;
+}
+
 std::vector<std::string> station_command(const RunOptions& o, const std::string& bin, const std::string& a,
                                          const std::string& program_path, const std::string& link_path,
                                          const std::string& report_path) {
@@ -68,7 +74,7 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
                            std::to_string(o.seed), "--report", report_path, "--log-level", "warn", "--rt-priority",
                            "20", "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) args.insert(args.end(), {"--commands-out", o.commands_out});
-  return args;
+  return with_security(o, std::move(args));
 }
 
 station::RunReport distributed(const RunOptions& o, const std::string& program_path, const std::string& link_path,
@@ -76,11 +82,12 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   const std::string bin = o.bin_dir.empty() ? runtime::executable_dir() : o.bin_dir;
   const std::string a = std::to_string(o.domain_a), b = std::to_string(o.domain_a + 1);
   const std::string report_path = "/tmp/teleprog_run_" + std::to_string(getpid()) + ".json";
-  const pid_t emulator = spawn({bin + "/link_emulator", "--profile", link_path, "--domain-a", a, "--domain-b", b,
-                                "--seed", std::to_string(o.seed), "--log-level", "warn", "--rt-priority", "20"});
-  const pid_t remote = spawn({bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b, "--state-rate",
-                              std::to_string(1.0 / state_period_s(profile)), "--log-level", "warn", "--rt-priority",
-                              "20"});
+  const pid_t emulator = spawn(with_security(o, {bin + "/link_emulator", "--profile", link_path, "--domain-a", a,
+                                                 "--domain-b", b, "--seed", std::to_string(o.seed), "--log-level",
+                                                 "warn", "--rt-priority", "20"}));
+  const pid_t remote = spawn(with_security(o, {bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b,
+                                               "--state-rate", std::to_string(1.0 / state_period_s(profile)),
+                                               "--log-level", "warn", "--rt-priority", "20"}));
   const pid_t station_pid = spawn(station_command(o, bin, a, program_path, link_path, report_path));
   int status = 0;
   waitpid(station_pid, &status, 0);
@@ -112,6 +119,9 @@ station::RunReport run_scenario(const RunOptions& o) {
     throw std::invalid_argument("unknown mode '" + o.mode + "' (expected distributed or in-process)");
   }
   supervisor::policy_from_name(o.policy);  // validates the name
+  if (!o.security_dir.empty() && o.mode != "distributed") {
+    throw std::invalid_argument("--security secures the DDS traffic of --mode distributed; an in-process run has none");
+  }
   const std::string scenario_path = runtime::find_project_file(o.scenario);
   const std::string link_path = runtime::find_project_file(o.link);
   const auto scenario = scenario::load_scenario(scenario_path);

@@ -30,6 +30,7 @@ struct RunOptions {
   double max_time_s = 900;  ///< mission-time limit
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
+  std::string security_dir; ///< distributed: DDS Security credentials for all three ("" : none)
 };
 
 /// @throws config::Error, std::invalid_argument or std::runtime_error naming the file or value at

@@ -38,6 +38,10 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--log-level", args->log_level,
                   "trace, debug (in-process live runs: every contact change and rollback), info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  // --- DDS Security (issue 19 item 5) ---
+  run->add_option("--security", args->options.security_dir,
+                  "Distributed: DDS Security credentials for all three processes (scripts/make-certs DIR)")
+      ->check(CLI::ExistingDirectory);
   run->callback([args] {
     teleprog::log::set_level(args->log_level);
     const auto report = teleprog::run::run_scenario(args->options);

@@ -1,4 +1,4 @@
-tp_gtest(tp_dds_tests SOURCES convert_test.cpp endpoint_test.cpp
+tp_gtest(tp_dds_tests SOURCES convert_test.cpp endpoint_test.cpp security_test.cpp
   DEPS tp_dds tp_lang tp_runtime LABELS unit)
 
 # Interoperability with a second DDS vendor (tests/idl/dds/interop).
