@@ -4,7 +4,9 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 
 namespace teleprog::lang {
 
@@ -20,8 +22,9 @@ constexpr std::array<const char*, kOpCount> kOpNames = {
 
 std::vector<Signature> make_signatures() {
   using S = Slot;
+  using Q = Quantity;
   std::vector<Signature> t;
-  t.push_back({Op::kLabelVector, {{{S::kNewLabel, "<label>"}, {S::kVector, "v"}}},
+  t.push_back({Op::kLabelVector, {{{S::kNewLabel, "<label>"}, {S::kVector, "v", Q::kLength}}},
                "LabelVector (<label>, v)"});
   t.push_back({Op::kLabelNormal, {{{S::kNewLabel, "<label>"}}}, "LabelNormal (<label>)"});
   t.push_back({Op::kLabelContactPt, {{{S::kNewLabel, "<label>"}}}, "LabelContactPt (<label>)"});
@@ -36,23 +39,23 @@ std::vector<Signature> make_signatures() {
   t.push_back({Op::kAssignFrame, {{{S::kFrameRef, "<name>"}}}, "AssignFrame (<name>)"});
   t.push_back({Op::kAssignMode, {{{S::kSelection, "X"}}},
                "AssignMode (X, X, X, X, X, X) with X in {P, F}"});
-  t.push_back({Op::kForce, {{{S::kForceVector, "f"}, {S::kForceVector, "tau"}}},
+  t.push_back({Op::kForce, {{{S::kForceVector, "f", Q::kForce}, {S::kForceVector, "tau", Q::kTorque}}},
                "Force (f, tau)"});
-  t.push_back({Op::kVelocity, {{{S::kVector, "v"}, {S::kVector, "omega"}}},
+  t.push_back({Op::kVelocity, {{{S::kVector, "v", Q::kSpeed}, {S::kVector, "omega", Q::kAngularSpeed}}},
                "Velocity (v, omega)"});
-  t.push_back({Op::kTime, {{{S::kNumber, "t"}}}, "Time (t)"});
-  t.push_back({Op::kGuardPosition, {{{S::kVector, "p"}, {S::kVector, "o"}}},
+  t.push_back({Op::kTime, {{{S::kNumber, "t", Q::kTime}}}, "Time (t)"});
+  t.push_back({Op::kGuardPosition, {{{S::kVector, "p", Q::kLength}, {S::kVector, "o", Q::kAngle}}},
                "GuardPosition (p, o)"});
-  t.push_back({Op::kGuardForce, {{{S::kForceVector, "f"}, {S::kForceVector, "tau"}}},
+  t.push_back({Op::kGuardForce, {{{S::kForceVector, "f", Q::kForce}, {S::kForceVector, "tau", Q::kTorque}}},
                "GuardForce (f, tau)"});
-  t.push_back({Op::kGuardAcceleration, {{{S::kVector, "a"}, {S::kVector, "alpha"}}},
+  t.push_back({Op::kGuardAcceleration, {{{S::kVector, "a", Q::kAcceleration}, {S::kVector, "alpha", Q::kAngularAcceleration}}},
                "GuardAcceleration (a, alpha)"});
-  t.push_back({Op::kMove, {{{S::kVector, "p"}, {S::kVector, "o"}}}, "Move (p, o)"});
-  t.push_back({Op::kSlide, {{{S::kVector, "p"}}}, "Slide (p)"});
+  t.push_back({Op::kMove, {{{S::kVector, "p", Q::kLength}, {S::kVector, "o", Q::kAngle}}}, "Move (p, o)"});
+  t.push_back({Op::kSlide, {{{S::kVector, "p", Q::kLength}}}, "Slide (p)"});
   t.push_back({Op::kPivot,
                {{{S::kFeatureType, "<feature1>"}, {S::kFeatureType, "<feature2>"}},
-                {{S::kNumber, "<dim>"}},
-                {{S::kVector, "o"}}},
+                {{S::kNumber, "<dim>", Q::kLength}},
+                {{S::kVector, "o", Q::kAngle}}},
                "Pivot (<feature1>, <feature2>; <dim>; o)"});
   t.push_back({Op::kGrasp,
                {{{S::kFeatureLabel, "<feature1>"}, {S::kFeatureLabel, "<feature2>"}}},
@@ -63,14 +66,14 @@ std::vector<Signature> make_signatures() {
                "Contact (<feature1>, <feature2>)"});
   t.push_back({Op::kFreeSpace, {{}}, "FreeSpace ()"});
   t.push_back({Op::kTolerance,
-               {{{S::kNumber, "eps_p"}, {S::kNumber, "eps_o"}},
-                {{S::kNumber, "max_guard_p"}, {S::kNumber, "max_guard_o"}}},
+               {{{S::kNumber, "eps_p", Q::kLength}, {S::kNumber, "eps_o", Q::kAngle}},
+                {{S::kNumber, "max_guard_p", Q::kLength}, {S::kNumber, "max_guard_o", Q::kAngle}}},
                "Tolerance (eps_p, eps_o; max_guard_p, max_guard_o)"});
   t.push_back({Op::kInsert,
                {{{S::kFeatureLabel, "<peg>"}, {S::kFeatureLabel, "<hole>"}},
-                {{S::kVector, "axis"}},
-                {{S::kNumber, "depth"}, {S::kNumber, "clearance"}},
-                {{S::kForceScalar, "force"}}},
+                {{S::kVector, "axis", Q::kDirection}},
+                {{S::kNumber, "depth", Q::kLength}, {S::kNumber, "clearance", Q::kLength}},
+                {{S::kForceScalar, "force", Q::kForce}}},
                "Insert (<peg>, <hole>; axis; depth, clearance; force)"});
   return t;
 }
@@ -101,9 +104,21 @@ std::string symbol_list() {
   return out;
 }
 
+std::string format_limit(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
 // "" when the scalar is acceptable in a numeric (allow_symbol=false) or force position.
-std::string check_scalar(const Scalar& s, bool allow_symbol) {
+std::string check_scalar(const Scalar& s, bool allow_symbol, Quantity quantity) {
   if (!std::isfinite(s.coef)) return "is not a finite number";
+  const QuantityLimit limit = limit_of(quantity);
+  if (std::abs(s.coef) > limit.max_abs) {
+    return "is " + format_limit(s.coef) + ", beyond the limit |x| <= " + format_limit(limit.max_abs) +
+           (*limit.unit ? std::string(" ") + limit.unit : std::string()) +
+           " (docs/command_language.md, magnitude limits)";
+  }
   if (s.symbol.empty()) return "";
   if (!allow_symbol) {
     return "must be a number; the symbol '" + s.symbol +
@@ -176,6 +191,24 @@ bool op_from_name(const std::string& name, Op& op) {
   return false;
 }
 
+QuantityLimit limit_of(Quantity q) {
+  constexpr double kTwoPi = 6.283185307179586;
+  switch (q) {
+    case Quantity::kNone: return {std::numeric_limits<double>::infinity(), ""};
+    case Quantity::kLength: return {10.0, "m"};
+    case Quantity::kAngle: return {kTwoPi, "rad"};
+    case Quantity::kSpeed: return {10.0, "m/s"};
+    case Quantity::kAngularSpeed: return {100.0, "rad/s"};
+    case Quantity::kAcceleration: return {1000.0, "m/s^2"};
+    case Quantity::kAngularAcceleration: return {10000.0, "rad/s^2"};
+    case Quantity::kForce: return {10000.0, "N"};
+    case Quantity::kTorque: return {1000.0, "N m"};
+    case Quantity::kTime: return {3600.0, "s"};
+    case Quantity::kDirection: return {1000.0, ""};
+  }
+  return {std::numeric_limits<double>::infinity(), ""};
+}
+
 const Signature& signature(Op op) {
   static const std::vector<Signature> table = make_signatures();
   return table.at(static_cast<std::size_t>(op));
@@ -229,7 +262,7 @@ std::string check_arg(Op op, const SlotSpec& spec, const Arg& a) {
     case Slot::kForceScalar: {
       if (a.form != F::kScalar || a.scalars.size() != 1 || !unused_empty(a, true, false, false, false))
         return must_be(op, spec);
-      const auto m = check_scalar(a.scalars[0], spec.slot == Slot::kForceScalar);
+      const auto m = check_scalar(a.scalars[0], spec.slot == Slot::kForceScalar, spec.quantity);
       return m.empty() ? "" : bad(op, spec, m);
     }
     case Slot::kVector:
@@ -253,7 +286,7 @@ std::string check_arg(Op op, const SlotSpec& spec, const Arg& a) {
                                    std::to_string(a.scalars.size()));
         }
         for (std::size_t i = 0; i < a.scalars.size(); ++i) {
-          const auto m = check_scalar(a.scalars[i], force);
+          const auto m = check_scalar(a.scalars[i], force, spec.quantity);
           if (!m.empty()) return bad(op, spec, "element " + std::to_string(i + 1) + " " + m);
         }
         return "";

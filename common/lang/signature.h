@@ -24,9 +24,36 @@ enum class Slot : std::uint8_t {
   kSelection,     ///< the six P/F of AssignMode, written as six arguments, one list on the wire
 };
 
+/// The physical quantity of a numeric argument, which bounds its magnitude. A finite number can
+/// still be absurd (`Move (<0, 0, 1e308>, 0)` would make every time derived from it infinite):
+/// each written number (a symbolic force's coefficient too) must satisfy |x| <= limit_of(q).
+/// The limits (docs/command_language.md, "Magnitude limits") lie far beyond what a PUMA 560
+/// workcell can do and keep whatever is computed from them finite.
+enum class Quantity : std::uint8_t {
+  kNone,                 ///< not a number (labels, words)
+  kLength,               ///< m: displacements, coordinates, tolerances, sizes
+  kAngle,                ///< rad: rotations (RPY), angular tolerances
+  kSpeed,                ///< m/s
+  kAngularSpeed,         ///< rad/s
+  kAcceleration,         ///< m/s^2
+  kAngularAcceleration,  ///< rad/s^2
+  kForce,                ///< N (or the coefficient of a symbolic force)
+  kTorque,               ///< N m
+  kTime,                 ///< s
+  kDirection,            ///< unitless: an axis the workcell normalises
+};
+
+struct QuantityLimit {
+  double max_abs;    ///< the largest magnitude accepted
+  const char* unit;  ///< for messages ("m", "rad", ""), as the construct tables write them
+};
+/// The limit of `quantity` (+infinity for kNone). Total over Quantity.
+QuantityLimit limit_of(Quantity quantity);
+
 struct SlotSpec {
   Slot slot;
   const char* name;  ///< for messages, e.g. "f", "tau", "<origin>"
+  Quantity quantity = Quantity::kNone;  ///< of every number it holds
 };
 
 struct Signature {
@@ -61,8 +88,9 @@ bool is_identifier(const std::string& text);
 /// True for vertex, edge and face (Pivot, Contact; App. B.3).
 bool is_feature_type(const std::string& word);
 
-/// Checks one argument against its slot (form, element count, finiteness, symbol names, label
-/// syntax). Returns "" when it conforms, else a message naming the construct and argument.
+/// Checks one argument against its slot (form, element count, finiteness, magnitude limits,
+/// symbol names, label syntax). Returns "" when it conforms, else a message naming the construct
+/// and argument.
 std::string check_arg(Op op, const SlotSpec& spec, const Arg& arg);
 
 /// Checks a whole command's shape (groups and every argument). Appends (pos, message) problems;

@@ -7,9 +7,57 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <optional>
+#include <string>
 
 namespace teleprog::runtime {
+
+// Validators for numeric flags. CLI11 2.1's PositiveNumber and NonNegativeNumber let "nan" and
+// "inf" through, and an unsigned option reads "-1" as 2^64 - 1: every numeric flag of the
+// project uses these instead.
+namespace detail {
+inline std::string check_number(const std::string& text, const char* expected, bool (*ok)(double)) {
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0;
+  if (parsed && std::isfinite(value) && ok(value)) return "";
+  return std::string("expected ") + expected + ", got '" + text + "'";
+}
+}  // namespace detail
+
+/// Any finite number.
+inline CLI::Validator finite_number() {
+  return CLI::Validator([](std::string& t) { return detail::check_number(t, "a finite number", [](double) { return true; }); },
+                        "FINITE");
+}
+/// A finite number > 0.
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& t) { return detail::check_number(t, "a finite number > 0", [](double v) { return v > 0; }); },
+      "POSITIVE");
+}
+/// A finite number >= 0.
+inline CLI::Validator non_negative_number() {
+  return CLI::Validator(
+      [](std::string& t) { return detail::check_number(t, "a finite number >= 0", [](double v) { return v >= 0; }); },
+      "NONNEGATIVE");
+}
+/// A non-negative decimal integer that fits 64 bits (e.g. a seed).
+inline CLI::Validator non_negative_integer() {
+  return CLI::Validator(
+      [](std::string& t) -> std::string {
+        const bool digits = !t.empty() && t.size() <= 20 && t.find_first_not_of("0123456789") == std::string::npos;
+        errno = 0;
+        if (digits) std::strtoull(t.c_str(), nullptr, 10);
+        if (digits && errno == 0) return "";
+        return "expected a non-negative integer below 2^64, got '" + t + "'";
+      },
+      "UINT");
+}
 
 /// Which of the shared flags an executable takes.
 enum ProcessFlags : unsigned {
@@ -34,11 +82,11 @@ inline void add_process_flags(CLI::App& app, ProcessOptions& o, unsigned flags) 
   }
   if (flags & kDurationFlag) {
     app.add_option("--duration", o.duration_s, "Stop after this many seconds (0: when done or stopped)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative_number());
   }
   if (flags & kPeerTimeoutFlag) {
     app.add_option("--peer-timeout", o.peer_timeout_s, "Give up waiting for the other processes after this long [s]")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_number());
   }
   if (flags & kReceivedCsvFlag) {
     app.add_option("--received-csv", o.received_csv, "Write every received message (topic, seq, times) here");

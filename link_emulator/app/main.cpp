@@ -34,11 +34,12 @@ int main(int argc, char** argv) {
   app.add_option("--profile,--link", profile_path, "Link profile YAML (configs/links/*.yaml)")->required();
   app.add_option("--domain-a", domain_a, "DDS domain of the station side")->check(CLI::Range(0, 232));
   app.add_option("--domain-b", domain_b, "DDS domain of the workcell side")->check(CLI::Range(0, 232));
-  app.add_option("--seed", seed, "Seed of the loss, jitter and duplication draws");
+  app.add_option("--seed", seed, "Seed of the loss, jitter and duplication draws")
+      ->check(tp::runtime::non_negative_integer());
   app.add_option("--stats", stats_csv, "Write one CSV row per message (direction, topic, sequence, "
                                        "bytes, sent_s, delivered_s, drop_reason)");
   app.add_option("--stats-period", stats_period_s, "Seconds between LinkStatistics messages")
-      ->check(CLI::PositiveNumber);
+      ->check(tp::runtime::positive_number());
   if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
 
   if (domain_a == domain_b) {

@@ -53,11 +53,11 @@ struct Inputs {
 
 void add_flags(CLI::App& app, Settings& s) {
   tp::runtime::add_process_flags(app, s.process, tp::runtime::kSiteFlags);
-  app.add_option("--pings", s.check.pings, "Ping command streams to send")->check(CLI::PositiveNumber);
-  app.add_option("--ping-period", s.check.period_s, "Seconds between pings")->check(CLI::PositiveNumber);
+  app.add_option("--pings", s.check.pings, "Ping command streams to send")->check(tp::runtime::positive_number());
+  app.add_option("--ping-period", s.check.period_s, "Seconds between pings")->check(tp::runtime::positive_number());
   app.add_option("--retransmit-timeout", s.check.retransmit_timeout_s,
                  "Link check: resend an unacknowledged stream after this many seconds")
-      ->check(CLI::PositiveNumber);
+      ->check(tp::runtime::positive_number());
   app.add_option("--program", s.program_path, "Send this command-language program (a teleprogram)");
   app.add_option("--policy", s.policy, "teleprogramming (stream continuously) or move-and-wait")
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
@@ -65,9 +65,9 @@ void add_flags(CLI::App& app, Settings& s) {
   app.add_option("--commands-out", s.commands_out, "Write the text of every uplinked stream here");
   app.add_option("--report", s.report_path, "Write the run report (docs/report_schema.md) here");
   app.add_option("--scenario", s.scenario_path, "Scenario YAML; without --program its plan: drives a live scripted operator");
-  app.add_option("--seed", s.seed, "Run seed recorded in the report");
+  app.add_option("--seed", s.seed, "Run seed recorded in the report")->check(tp::runtime::non_negative_integer());
   app.add_option("--operator-speed", s.operator_speed_m_per_s, "Operator pace in the virtual world [m/s]")
-      ->check(CLI::PositiveNumber);
+      ->check(tp::runtime::positive_number());
 }
 
 /// @throws std::exception naming the file and field at fault.

@@ -132,8 +132,10 @@ void add_flags(CLI::App& app, Settings& s) {
   app.add_option("--results", s.results_path, "With --program: write per-command results as JSON")->needs("--program");
   app.add_option("--trace", s.trace_path, "With --program: write flange pose and wrench at the control rate")
       ->needs("--program");
-  app.add_option("--max-time", s.max_time_s, "With --program: simulated-time limit [s]")->check(CLI::PositiveNumber);
-  app.add_option("--state-rate", s.state_rate_hz, "WorkcellState messages per second")->check(CLI::PositiveNumber);
+  app.add_option("--max-time", s.max_time_s, "With --program: simulated-time limit [s]")
+      ->check(tp::runtime::positive_number());
+  app.add_option("--state-rate", s.state_rate_hz, "WorkcellState messages per second")
+      ->check(tp::runtime::positive_number());
 }
 
 /// Serves the link in real time: the simulation is stepped to catch up with the steady clock.

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--identity", s.identity, "Whose credentials in --security to use");
   app.add_option("--dds-profile", s.dds_profile, "Fast DDS XML profiles");
   app.add_option("--inject-every", s.inject_every_s, "Publish its own command stream this often [s] (0: never)");
-  app.add_option("--duration", s.duration_s, "Stop after this long [s]")->check(CLI::PositiveNumber);
+  app.add_option("--duration", s.duration_s, "Stop after this long [s]")->check(tp::runtime::positive_number());
   app.add_option("--out", s.out, "Write the JSON summary here (default: stdout)");
   if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
   tp::runtime::install_stop_handlers();

@@ -5,6 +5,7 @@
 //  2. Throughput: messages offered faster than a configured bandwidth; reports achieved /
 //     configured bit rate over the delivered messages.
 // Run inside scripts/netns-run (scripts/bench does). Prints one line per figure.
+#include "common/runtime/cli.h"
 #include "common/runtime/runtime.h"
 #include "common/time/clock.h"
 #include "idl/dds/dds_endpoint.h"
@@ -156,10 +157,12 @@ int main(int argc, char** argv) {
   double duration_s = 10;
   double slow_duration_s = 60;
   app.add_option("--bin", bin, "Directory of link_emulator");
-  app.add_option("--duration", duration_s, "Seconds of traffic per delay run");
-  app.add_option("--slow-duration", slow_duration_s, "Seconds of traffic of the 1200 bit/s run");
-  app.add_option("--rt-priority", g_rt_priority, "SCHED_FIFO priority of the bench and the emulator (0: off)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--duration", duration_s, "Seconds of traffic per delay run")->check(tp::runtime::positive_number());
+  app.add_option("--slow-duration", slow_duration_s, "Seconds of traffic of the 1200 bit/s run")
+      ->check(tp::runtime::positive_number());
+  app.add_option("--rt-priority", g_rt_priority, "SCHED_FIFO priority of the bench and the emulator (0: off)")
+      ->check(CLI::Range(0, 99));
+  if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
   if (g_rt_priority > 0 && !tp::runtime::try_realtime_priority(g_rt_priority)) {
     std::fprintf(stderr, "link_bench: SCHED_FIFO not allowed; running at normal priority\n");
     g_rt_priority = 0;

@@ -97,15 +97,17 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   try {
     report = station::read_report(report_path);
   } catch (const std::runtime_error&) {
-    throw std::runtime_error("the station wrote no report (exit status " + std::to_string(status) + ")");
+    const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                              : "signal " + std::to_string(WTERMSIG(status));
+    throw std::runtime_error("the station wrote no report (" + how + ")");
   }
   std::remove(report_path.c_str());
   return report;
 }
 
 /// The program the run sends: --program, else the scenario's `program:`; none for a live plan.
-std::optional<std::string> program_path_of(const RunOptions& o, const scenario::Scenario& s) {
-  if (!o.program.empty()) return runtime::find_project_file(o.program);
+std::optional<std::string> program_path_of(const std::string& program, const scenario::Scenario& s) {
+  if (!program.empty()) return runtime::find_project_file(program);
   if (s.program) return *s.program;
   if (s.plan) return std::nullopt;
   throw std::invalid_argument(s.source + ": the scenario has neither a plan: (a live operator) nor a program: (a "
@@ -113,6 +115,16 @@ std::optional<std::string> program_path_of(const RunOptions& o, const scenario::
 }
 
 }  // namespace
+
+RunInputs load_run_inputs(const std::string& scenario, const std::string& program) {
+  RunInputs in;
+  in.scenario_path = runtime::find_project_file(scenario);
+  in.scenario = scenario::load_scenario(in.scenario_path);
+  in.program_path = program_path_of(program, in.scenario);
+  if (in.program_path) in.program = lang::load_program_file(*in.program_path);
+  station::make_station(in.scenario, in.program, station::options_for("teleprogramming", std::nullopt, &dds::link_frame_size));
+  return in;
+}
 
 station::RunReport run_scenario(const RunOptions& o) {
   if (o.mode != "in-process" && o.mode != "distributed") {
@@ -122,19 +134,15 @@ station::RunReport run_scenario(const RunOptions& o) {
   if (!o.security_dir.empty() && o.mode != "distributed") {
     throw std::invalid_argument("--security secures the DDS traffic of --mode distributed; an in-process run has none");
   }
-  const std::string scenario_path = runtime::find_project_file(o.scenario);
   const std::string link_path = runtime::find_project_file(o.link);
-  const auto scenario = scenario::load_scenario(scenario_path);
   const auto profile = link::load_profile(link_path);
+  const RunInputs in = load_run_inputs(o.scenario, o.program);
   RunOptions resolved = o;
-  resolved.scenario = scenario_path;
-  const std::optional<std::string> program_path = program_path_of(o, scenario);
-  std::optional<lang::Program> program;
-  if (program_path) program = lang::load_program_file(*program_path);
-  station::RunReport report = o.mode == "in-process" ? in_process(resolved, scenario, program, profile)
-                                                     : distributed(resolved, program_path.value_or(""), link_path, profile);
+  resolved.scenario = in.scenario_path;
+  station::RunReport report = o.mode == "in-process" ? in_process(resolved, in.scenario, in.program, profile)
+                                                     : distributed(resolved, in.program_path.value_or(""), link_path, profile);
   report.scenario = o.scenario;
-  report.program = program_path ? *program_path : "(live: plan of " + scenario_path + ")";
+  report.program = in.program_path ? *in.program_path : "(live: plan of " + in.scenario_path + ")";
   report.link_profile = profile.name;
   report.policy = o.policy;
   report.mode = o.mode;

@@ -7,14 +7,13 @@
 //    executables, next to this one) on their own DDS domains and stops them; the station
 //    writes the report.
 
+#include "common/lang/ast.h"
 #include "common/link_profile/link_profile.h"
+#include "common/scenario/scenario.h"
 #include "operator_station/app/report.h"
 
+#include <optional>
 #include <string>
-
-namespace teleprog::scenario {
-struct Scenario;
-}
 
 namespace teleprog::run {
 
@@ -33,8 +32,23 @@ struct RunOptions {
   std::string security_dir; ///< distributed: DDS Security credentials for all three ("" : none)
 };
 
-/// @throws config::Error, std::invalid_argument or std::runtime_error naming the file or value at
-/// fault (a scenario with neither a plan nor a program, and no --program, among them).
+/// What a run of a scenario reads, before anything starts.
+struct RunInputs {
+  std::string scenario_path;                ///< resolved (runtime::find_project_file)
+  scenario::Scenario scenario;
+  std::optional<std::string> program_path;  ///< --program, else the scenario's program:; none: a live plan
+  std::optional<lang::Program> program;
+};
+
+/// Loads the scenario and the teleprogram the run sends (`program`, else the scenario's
+/// `program:`), then builds the station the run would build and drops it, so a plan that does
+/// not fit the scene or a teleprogram that does not parse is reported here, not by a process
+/// started later. `teleprog world check` checks a scenario with it too.
+/// @throws config::Error, std::invalid_argument or std::runtime_error naming the file, line and
+/// field at fault (a scenario with neither a plan nor a program, and no program given, among them).
+RunInputs load_run_inputs(const std::string& scenario, const std::string& program = "");
+
+/// @throws as load_run_inputs, or for a bad link profile, policy or mode.
 station::RunReport run_scenario(const RunOptions& options);
 
 }  // namespace teleprog::run

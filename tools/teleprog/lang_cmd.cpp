@@ -2,11 +2,14 @@
 //   check: prints "FILE:LINE:COL: message" for every syntax and semantic error on stdout and
 //          exits 1, or exits 0 when the program is valid.
 //   fmt:   prints the canonical form on stdout (exit 0); on syntax errors prints them on stderr
-//          and exits 1. An unreadable file exits 2.
+//          and exits 1.
+// A file that is no teleprogram at all exits 2 with one message on stderr: unreadable, not text
+// (a binary file), or holding no command (lang::check_program_text, lang::check_not_empty).
 #include "tools/teleprog/command_registry.h"
 
 #include "common/lang/parser.h"
 #include "common/lang/printer.h"
+#include "common/lang/program_file.h"
 #include "common/lang/validator.h"
 
 #include <CLI/CLI.hpp>
@@ -18,6 +21,13 @@
 
 namespace {
 
+bool not_a_program(const std::optional<teleprog::lang::Diagnostic>& d) {
+  if (!d) return false;
+  std::cerr << teleprog::lang::format(*d) << "\n";
+  teleprog::cli::set_exit_code(2);
+  return true;
+}
+
 bool read_file(const std::string& path, std::string& text) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -28,13 +38,14 @@ bool read_file(const std::string& path, std::string& text) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   text = buffer.str();
-  return true;
+  return !not_a_program(teleprog::lang::check_program_text(text, path));
 }
 
 void run_check(const std::string& path) {
   std::string text;
   if (!read_file(path, text)) return;
   auto parsed = teleprog::lang::parse(text, path);
+  if (parsed.ok() && not_a_program(teleprog::lang::check_not_empty(parsed.program, path))) return;
   // Semantic checks run once the program parses, so one typo does not cascade into others.
   auto diagnostics = parsed.ok() ? teleprog::lang::validate(parsed.program)
                                  : std::move(parsed.diagnostics);
@@ -51,6 +62,7 @@ void run_fmt(const std::string& path) {
     teleprog::cli::set_exit_code(1);
     return;
   }
+  if (not_a_program(teleprog::lang::check_not_empty(parsed.program, path))) return;
   std::cout << teleprog::lang::print(parsed.program);
 }
 

@@ -10,6 +10,7 @@
 #include "common/geometry/rpy.h"
 #include "common/robot/kinematics.h"
 #include "common/robot/limits.h"
+#include "common/runtime/cli.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -145,7 +146,7 @@ void add_robot_command(CLI::App& app) {
 
   CLI::App* fk = robot->add_subcommand(
       "fk", "Forward kinematics: JSON with the base-to-flange (or tool) pose, xyz and Paul rpy");
-  fk->add_option("--q", options->q, "Six joint angles [rad]")->required()->expected(6);
+  fk->add_option("--q", options->q, "Six joint angles [rad]")->required()->expected(6)->check(runtime::finite_number());
   fk->add_flag("--tool", options->tool, "Report the tool frame X_BT instead of the flange X_B6");
   fk->callback([options] { run_fk(*options); });
 
@@ -153,11 +154,13 @@ void add_robot_command(CLI::App& app) {
       "ik", "Inverse kinematics: JSON array of the branch solutions within the joint limits");
   ik->add_option("--xyz", options->xyz, "Flange (or tool) position in the base frame [m]")
       ->required()
-      ->expected(3);
+      ->expected(3)
+      ->check(runtime::finite_number());
   ik->add_option("--rpy", options->rpy,
                  "Paul roll/pitch/yaw (theta_x, theta_y, theta_z) [rad], R = Rz Ry Rx")
       ->required()
-      ->expected(3);
+      ->expected(3)
+      ->check(runtime::finite_number());
   ik->add_option("--branch", options->branch, "Only this branch: [l|r][u|d][n|f], e.g. lun")
       ->check([](const std::string& code) {
         return robot::is_valid_branch(code)

@@ -2,6 +2,7 @@
 //              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
 //              [--log-level debug]
 #include "common/log/log.h"
+#include "common/runtime/cli.h"
 #include "tools/run/run.h"
 #include "tools/teleprog/command_registry.h"
 
@@ -28,11 +29,12 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
       ->check(CLI::IsMember({"in-process", "distributed"}));
-  run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)");
+  run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)")
+      ->check(teleprog::runtime::non_negative_integer());
   run->add_option("--report", args->report, "Report JSON (docs/report_schema.md)")->required();
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(teleprog::runtime::positive_number());
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,

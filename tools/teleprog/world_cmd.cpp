@@ -1,4 +1,6 @@
-// `teleprog world check SCENARIO`: loads and validates the scenario's scene, prints every object
+// `teleprog world check SCENARIO`: loads and validates the whole scenario as `teleprog run` does
+// (run::load_run_inputs: every section, the plan against the scene, the program: it names),
+// then prints every object
 // with its feature counts (V/E/F) and the initial contacts of each movable object. When the
 // scenario has a `robot:` section (docs/scene_schema.md) it also places the robot (PUMA 560 +
 // gripper, operator_station/slave) and lists the initial contacts and clearances of its links.
@@ -8,6 +10,7 @@
 #include "operator_station/world/scene.h"
 #include "operator_station/world/world.h"
 #include "operator_station/slave/slave_scenario.h"
+#include "tools/run/run.h"
 
 #include <CLI/CLI.hpp>
 
@@ -20,6 +23,7 @@ namespace {
 using namespace teleprog;
 
 int check(const std::string& path) {
+  run::load_run_inputs(path);  // what a run rejects (throws: exit status 2)
   const world::Scene scene = world::load_scene_file(path);
   std::printf("scene %s: %zu objects\n", path.c_str(), scene.objects.size());
   for (const auto& o : scene.objects) {

@@ -53,9 +53,17 @@ inline std::string random_identifier(std::mt19937_64& rng) {
   return s;
 }
 
-inline Scalar random_scalar(std::mt19937_64& rng, bool symbolic) {
+/// random_number() within the magnitude limit |x| <= max_abs of an argument (by rejection, so
+/// the tiny numbers and random bit patterns stay).
+inline double random_number_within(std::mt19937_64& rng, double max_abs) {
+  double x = random_number(rng);
+  while (std::abs(x) > max_abs) x = random_number(rng);
+  return x;
+}
+
+inline Scalar random_scalar(std::mt19937_64& rng, bool symbolic, Quantity quantity) {
   Scalar s;
-  s.coef = random_number(rng);
+  s.coef = random_number_within(rng, limit_of(quantity).max_abs);
   if (symbolic && rng() % 2) {
     const auto& table = symbolic_forces();
     s.symbol = table[rng() % table.size()].name;
@@ -64,13 +72,14 @@ inline Scalar random_scalar(std::mt19937_64& rng, bool symbolic) {
   return s;
 }
 
-inline Arg random_arg(std::mt19937_64& rng, Slot slot) {
+inline Arg random_arg(std::mt19937_64& rng, const SlotSpec& spec) {
+  const Slot slot = spec.slot;
   Arg a;
   switch (slot) {
     case Slot::kNumber:
     case Slot::kForceScalar:
       a.form = Arg::Form::kScalar;
-      a.scalars.push_back(random_scalar(rng, slot == Slot::kForceScalar));
+      a.scalars.push_back(random_scalar(rng, slot == Slot::kForceScalar, spec.quantity));
       break;
     case Slot::kVector:
     case Slot::kForceVector: {
@@ -83,7 +92,7 @@ inline Arg random_arg(std::mt19937_64& rng, Slot slot) {
         a.text = random_identifier(rng);
       } else {
         a.form = Arg::Form::kVector;
-        for (int i = 0; i < 3; ++i) a.scalars.push_back(random_scalar(rng, slot == Slot::kForceVector));
+        for (int i = 0; i < 3; ++i) a.scalars.push_back(random_scalar(rng, slot == Slot::kForceVector, spec.quantity));
       }
       break;
     }
@@ -118,7 +127,7 @@ inline Command random_command(std::mt19937_64& rng, Op op) {
   c.op = op;
   for (const auto& group : signature(op).groups) {
     c.groups.push_back(static_cast<std::uint32_t>(group.size()));
-    for (const auto& spec : group) c.args.push_back(random_arg(rng, spec.slot));
+    for (const auto& spec : group) c.args.push_back(random_arg(rng, spec));
   }
   return c;
 }

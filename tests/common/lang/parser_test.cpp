@@ -126,10 +126,10 @@ TEST(Parser, AcceptsAVectorLabelWhereAVectorIsExpected) {
 }
 
 TEST(Parser, AcceptsExponentsAndLeadingDots) {
-  const auto c = parse_ok("Slide (<1e-3, .5, -2.5E+1>)");
+  const auto c = parse_ok("Slide (<1e-3, .5, -2.5E-1>)");
   expect_scalar(c.args[0].scalars[0], 1e-3, "");
   expect_scalar(c.args[0].scalars[1], 0.5, "");
-  expect_scalar(c.args[0].scalars[2], -25.0, "");
+  expect_scalar(c.args[0].scalars[2], -0.25, "");
 }
 
 TEST(Parser, AcceptsTheSeedsSection83SequenceWrittenOnOneLine) {
@@ -291,6 +291,20 @@ TEST(ParserErrors, RejectsTheSeedsGreekSymbolsWithTheirPosition) {
   EXPECT_EQ(d.pos.line, 1);
   EXPECT_EQ(d.pos.col, 28);  // columns count code points, so θ is one column
   EXPECT_THAT(d.message, HasSubstr("unexpected character 'θ'"));
+}
+
+TEST(ParserErrors, RejectsMagnitudesBeyondTheLimitOfTheirQuantity) {
+  EXPECT_THAT(parse_error("Move (<0, 0, 1e308>, 0)").message,
+              HasSubstr("Move: p element 3 is 1e+308, beyond the limit |x| <= 10 m"));
+  EXPECT_THAT(parse_error("Move (0, <0, 0, 7>)").message, HasSubstr("Move: o element 3 is 7, beyond the limit |x| <= 6.28319 rad"));
+  EXPECT_THAT(parse_error("Time (3601)").message, HasSubstr("Time: t is 3601, beyond the limit |x| <= 3600 s"));
+  EXPECT_THAT(parse_error("Force (<0, 0, -2e4*F_slide>, 0)").message, HasSubstr("beyond the limit |x| <= 10000 N"));
+  EXPECT_THAT(parse_error("GuardForce (0, <0, 1001, 0>)").message, HasSubstr("tau element 2 is 1001"));
+  EXPECT_THAT(parse_error("Velocity (<11, 0, 0>, 0)").message, HasSubstr("beyond the limit |x| <= 10 m/s"));
+  EXPECT_THAT(parse_error("Insert (a, b; <0, 0, -1001>; 0.03, 0.0001; F_push)").message,
+              HasSubstr("axis element 3 is -1001, beyond the limit |x| <= 1000 (docs"));
+  // At the limit is accepted.
+  EXPECT_TRUE(parse("Move (<0, 0, -10>, <0, 0, 6.283185307179586>)").ok());
 }
 
 TEST(ParserErrors, RejectsNumbersThatAreNotFiniteDoubles) {

@@ -68,7 +68,7 @@ TEST(Printer, PrintsSymbolicScalarsWithTheirCoefficient) {
 TEST(Printer, PrintsNumbersThatReadBackBitForBit) {
   std::mt19937_64 rng(20261214);
   for (int i = 0; i < 20000; ++i) {
-    const double x = testing::random_number(rng);
+    const double x = testing::random_number_within(rng, limit_of(Quantity::kTime).max_abs);
     const std::string text = "Time (" + format_number(x) + ")";
     const auto r = parse_command(text);
     ASSERT_TRUE(r.ok()) << text << ": " << (r.diagnostics.empty() ? "" : r.diagnostics[0].message);

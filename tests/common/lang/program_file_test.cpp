@@ -32,10 +32,10 @@ TEST(ProgramFile, AMissingFileIsNamed) {
   }
 }
 
-TEST(ProgramFile, ABinaryFileListsAtMostTenErrorsAndSaysHowManyMore) {
-  std::string junk;
-  for (int i = 0; i < 200; ++i) junk += std::string(1, static_cast<char>(0x80 + (i % 64))) + "\n";
-  const std::string path = write("program_file_binary.tp", junk);
+TEST(ProgramFile, ATextWithManyErrorsListsAtMostTenAndSaysHowManyMore) {
+  std::string text;
+  for (int i = 0; i < 200; ++i) text += "Slid (<0, 0, 0.01>)\n";
+  const std::string path = write("program_file_many_errors.tp", text);
   try {
     load_program_file(path);
     FAIL();
@@ -49,6 +49,41 @@ TEST(ProgramFile, ABinaryFileListsAtMostTenErrorsAndSaysHowManyMore) {
     EXPECT_NE(what.find("more errors"), std::string::npos) << what;
   }
   std::remove(path.c_str());
+}
+
+TEST(ProgramFile, ABinaryFileGivesOneMessageNamingTheFileAndTheFirstBadByte) {
+  std::string junk = "Move (<0, 0, 0.01>, 0)\n";
+  for (int i = 0; i < 200; ++i) junk += std::string(1, static_cast<char>(0x80 + (i % 64))) + "\n";
+  const std::string path = write("program_file_binary.tp", junk);
+  try {
+    load_program_file(path);
+    FAIL();
+  } catch (const ProgramFileError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":2:1: not a text file: byte 0x80 at offset 23 (a teleprogram is UTF-8 "
+                                            "text, docs/command_language.md)");
+    EXPECT_EQ(e.diagnostics().size(), 1u);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(ProgramFile, ANulByteOrAControlByteIsNotText) {
+  EXPECT_TRUE(check_program_text(std::string("Move\0", 5), "p.tp"));
+  EXPECT_TRUE(check_program_text("Move\x01", "p.tp"));
+  EXPECT_TRUE(check_program_text("\xC3(", "p.tp"));  // a lead byte without its continuation
+  EXPECT_FALSE(check_program_text("# \xCE\xB8 = 0.3 rad\r\n\tFreeSpace ()\f\n", "p.tp"));  // UTF-8 in a comment
+}
+
+TEST(ProgramFile, AProgramWithoutCommandsIsRejected) {
+  for (const char* text : {"", "# only a comment\n", "Stream 1 seq 1 {\n}\n"}) {
+    const std::string path = write("program_file_empty.tp", text);
+    try {
+      load_program_file(path);
+      FAIL() << text;
+    } catch (const ProgramFileError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ":1:1: no commands: the teleprogram is empty");
+    }
+    std::remove(path.c_str());
+  }
 }
 
 }  // namespace

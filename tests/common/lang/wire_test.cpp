@@ -151,6 +151,12 @@ TEST(WireErrors, RejectsAnUnknownOp) {
   EXPECT_THAT(decode_error(w), HasSubstr("unknown op 'Teleport'"));
 }
 
+TEST(WireErrors, RejectsMagnitudesBeyondTheLimitsAsTheParserDoes) {
+  auto w = wire_of("Move (<0, 0, 0.01>, 0)");
+  w.args[0].scalars[2].coef = 1e308;
+  EXPECT_THAT(decode_error(w), HasSubstr("Move: p element 3 is 1e+308, beyond the limit |x| <= 10 m"));
+}
+
 TEST(WireErrors, RejectsAnUnknownArgumentKind) {
   auto w = wire_of("Slide (<0, 0.05, 0>)");
   w.args[0].kind = static_cast<CommandArg::Kind>(9);
