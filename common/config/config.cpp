@@ -30,6 +30,16 @@ std::string describe(const YAML::Node& node) {
   return "'" + node.Scalar() + "'";
 }
 
+// A map key as text. yaml-cpp's own as<std::string>() would throw "bad conversion" without the
+// file's name for a key that is a list or a map ("[a, b]: 1").
+std::string key_text(const std::string& file, const std::string& path, const YAML::Node& key) {
+  if (!key.IsScalar()) {
+    throw Error(file, key.Mark().line + 1, key.Mark().column + 1, path.empty() ? "(top)" : path,
+                "expected a key (a plain name), found " + describe(key));
+  }
+  return key.Scalar();
+}
+
 }  // namespace
 
 Error::Error(std::string file, int line, int column, std::string field, const std::string& message)
@@ -70,14 +80,14 @@ Node Node::at(std::size_t i) const {
 std::vector<std::string> Node::keys() const {
   if (!node_.IsMap()) fail("expected a map, found " + describe(node_));
   std::vector<std::string> result;
-  for (const auto& entry : node_) result.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_) result.push_back(key_text(*file_, path_, entry.first));
   return result;
 }
 
 void Node::check_keys(std::initializer_list<const char*> allowed) const {
   if (!node_.IsMap()) fail("expected a map, found " + describe(node_));
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = key_text(*file_, path_, entry.first);
     bool known = false;
     for (const char* name : allowed) known = known || key == name;
     if (!known) {

@@ -9,7 +9,7 @@ set_tests_properties(three_processes_exchange_messages_with_the_configured_delay
   LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
 add_test(NAME executables_reject_bad_input_with_file_line_and_field
   COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py
-          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(executables_reject_bad_input_with_file_line_and_field PROPERTIES
   LABELS integration TIMEOUT 120)
 add_test(NAME distributed_and_in_process_runs_agree_on_task_time

@@ -48,6 +48,13 @@ TEST(Config, MissingFieldNamesFileLineAndDottedField) {
             "links/x.yaml:2:3: uplink.delay_s: missing field");
 }
 
+TEST(Config, AKeyThatIsAListOrAMapIsAnErrorNamingTheFileNotYamlCppsBadConversion) {
+  const auto doc = load_string("uplink: {delay_s: 1, [x]: 2}\n{a: 1}: 3\n", "k.yaml");
+  EXPECT_EQ(error_of([&] { doc.root()["uplink"].check_keys({"delay_s"}); }),
+            "k.yaml:1:22: uplink: expected a key (a plain name), found a list");
+  EXPECT_EQ(error_of([&] { doc.root().keys(); }), "k.yaml:2:1: (top): expected a key (a plain name), found a map");
+}
+
 TEST(Config, WrongTypeNamesTheValueFound) {
   const auto doc = load_string("uplink:\n  delay_s: soon\n", "x.yaml");
   EXPECT_EQ(error_of([&] { doc.root()["uplink"].required<double>("delay_s"); }),
