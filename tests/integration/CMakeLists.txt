@@ -25,7 +25,7 @@ add_test(NAME dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wi
   COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 24 25)
 set_tests_properties(dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wire PROPERTIES
-  LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
+  LABELS integration TIMEOUT 300)
 
 # Across hosts (issue 19 item 8): station, emulator and workcell in three network namespaces
 # joined by veth pairs, configs/dds/multihost.xml edited as the README says.
@@ -33,4 +33,4 @@ add_test(NAME three_hosts_run_the_default_scenario_through_the_emulator_gateway
   COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.py
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 84 85)
 set_tests_properties(three_hosts_run_the_default_scenario_through_the_emulator_gateway PROPERTIES
-  LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
+  LABELS integration TIMEOUT 300)

@@ -13,15 +13,15 @@ addresses; initialPeersList: the peers it talks to), and the default scenario
 configs/links/test_short.yaml on DDS domains of its own. Every namespace (and with it every veth)
 and every process the test creates is removed or stopped by it, and checked gone. Needs root
 (CTest runs it inside scripts/netns-run)."""
-import argparse
 import json
 import os
 import re
-import signal
 import subprocess
 import sys
 import tempfile
 import time
+
+from harness import Checker, arguments, stop
 
 SITE_A = "10.231.1"  # the station's side: .2 the station, .1 the emulator
 SITE_B = "10.231.2"  # the workcell's side: .2 the workcell, .1 the emulator
@@ -92,28 +92,6 @@ def profile_for(source, whitelist, peers):
     return text
 
 
-class Checker:
-    def __init__(self):
-        self.passed = self.failed = 0
-
-    def check(self, ok, what):
-        if ok:
-            self.passed += 1
-        else:
-            self.failed += 1
-            print("FAIL: " + what)
-
-
-def stop(proc):
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGTERM)
-    try:
-        return proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        return proc.wait()
-
-
 def run(args, hosts, tmp, c):
     a, b = args.domains
     src = lambda rel: os.path.join(args.source, rel)
@@ -167,11 +145,7 @@ def run(args, hosts, tmp, c):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--source", required=True)
-    ap.add_argument("--domains", type=int, nargs=2, default=[84, 85])
-    args = ap.parse_args()
+    args = arguments([84, 85])
     c = Checker()
     hosts = Hosts(os.getpid() % 100000)
     try:

@@ -14,17 +14,17 @@ a raw socket captures every packet on the loopback interface:
     executed by the workcell, and the symbols are in the captured bytes. So the checks of the
     secured phase can fail.
 Every process the test starts is stopped by it."""
-import argparse
 import csv
 import json
 import os
-import signal
 import socket
 import subprocess
 import sys
 import tempfile
 import threading
 import time
+
+from harness import Checker, arguments, stop
 
 SECRETS = [b"F_contact", b"F_slide"]  # strings of scenarios/table_touch.tp, CDR strings in a stream
 
@@ -56,28 +56,6 @@ class Capture(threading.Thread):
         self.stopping.set()
         self.join()
         self.sock.close()
-
-
-class Checker:
-    def __init__(self):
-        self.passed = self.failed = 0
-
-    def check(self, ok, what):
-        if ok:
-            self.passed += 1
-        else:
-            self.failed += 1
-            print("FAIL: " + what)
-
-
-def stop(proc):
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGTERM)
-    try:
-        return proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        return proc.wait()
 
 
 def sources_received(path):
@@ -174,11 +152,7 @@ def check_control(c, r):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--source", required=True)
-    ap.add_argument("--domains", type=int, nargs=2, default=[24, 25])
-    args = ap.parse_args()
+    args = arguments([24, 25])
     c = Checker()
     with tempfile.TemporaryDirectory(prefix="teleprog_security_") as tmp:
         good, rogue = os.path.join(tmp, "deployment"), os.path.join(tmp, "other_ca")
