@@ -12,7 +12,26 @@
 #include "idl/teleprog.h"
 #include "idl/teleprogPubSubTypes.h"
 
+#include <fastcdr/exceptions/Exception.h>
+
 namespace teleprog::dds {
+
+/// A generated type support whose deserialize never throws. fastddsgen 2.3's catches only Fast
+/// CDR's NotEnoughMemoryException, so a sample with a bad encapsulation (BadParamException) would
+/// escape the DataReader's take into the listener thread and terminate the process: any peer
+/// allowed to write could crash the station or the workcell with one sample (found by
+/// tests/fuzz/fuzz_idl). Returns false instead, and the reader drops the sample.
+template <typename Generated>
+class Guarded final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
 
 msg::CommandStream to_idl(const transport::CommandStream& m);
 msg::CommandStatus to_idl(const transport::CommandStatus& m);
@@ -43,15 +62,15 @@ transport::Alert from_idl(const msg::Alert& m);
 transport::OperatorControl from_idl(const msg::OperatorControl& m);
 transport::LinkStatistics from_idl(const msg::LinkStatistics& m);
 
-/// Maps each domain struct to its IDL type and type support.
+/// Maps each domain struct to its IDL type and (guarded) type support.
 template <typename T> struct IdlOf;
-template <> struct IdlOf<transport::CommandStream> { using Type = msg::CommandStream; using Support = msg::CommandStreamPubSubType; };
-template <> struct IdlOf<transport::CommandStatus> { using Type = msg::CommandStatus; using Support = msg::CommandStatusPubSubType; };
-template <> struct IdlOf<transport::WorkcellState> { using Type = msg::WorkcellState; using Support = msg::WorkcellStatePubSubType; };
-template <> struct IdlOf<transport::EnvironmentUpdate> { using Type = msg::EnvironmentUpdate; using Support = msg::EnvironmentUpdatePubSubType; };
-template <> struct IdlOf<transport::Alert> { using Type = msg::Alert; using Support = msg::AlertPubSubType; };
-template <> struct IdlOf<transport::OperatorControl> { using Type = msg::OperatorControl; using Support = msg::OperatorControlPubSubType; };
-template <> struct IdlOf<transport::PackedCommandStream> { using Type = msg::CommandStreamFrame; using Support = msg::CommandStreamFramePubSubType; };
-template <> struct IdlOf<transport::LinkStatistics> { using Type = msg::LinkStatistics; using Support = msg::LinkStatisticsPubSubType; };
+template <> struct IdlOf<transport::CommandStream> { using Type = msg::CommandStream; using Support = Guarded<msg::CommandStreamPubSubType>; };
+template <> struct IdlOf<transport::CommandStatus> { using Type = msg::CommandStatus; using Support = Guarded<msg::CommandStatusPubSubType>; };
+template <> struct IdlOf<transport::WorkcellState> { using Type = msg::WorkcellState; using Support = Guarded<msg::WorkcellStatePubSubType>; };
+template <> struct IdlOf<transport::EnvironmentUpdate> { using Type = msg::EnvironmentUpdate; using Support = Guarded<msg::EnvironmentUpdatePubSubType>; };
+template <> struct IdlOf<transport::Alert> { using Type = msg::Alert; using Support = Guarded<msg::AlertPubSubType>; };
+template <> struct IdlOf<transport::OperatorControl> { using Type = msg::OperatorControl; using Support = Guarded<msg::OperatorControlPubSubType>; };
+template <> struct IdlOf<transport::PackedCommandStream> { using Type = msg::CommandStreamFrame; using Support = Guarded<msg::CommandStreamFramePubSubType>; };
+template <> struct IdlOf<transport::LinkStatistics> { using Type = msg::LinkStatistics; using Support = Guarded<msg::LinkStatisticsPubSubType>; };
 
 }  // namespace teleprog::dds

@@ -474,7 +474,10 @@ CommandArg vector_arg(const msg::Vector& v, const char* field) {
       a.kind = Kind::kVector;
       for (const double x : v.xyz()) a.scalars.push_back({x, ""});
       return a;
-    case msg::VECTOR_ZERO: return number_arg(v.xyz()[0]);
+    case msg::VECTOR_ZERO:
+      // The shorthand 0 (or -0), nothing else: to_idl could not send the value back.
+      if (v.xyz()[0] != 0.0) fail(std::string(field) + ".xyz", "VECTOR_ZERO holds 0 or -0, got " + std::to_string(v.xyz()[0]));
+      return number_arg(v.xyz()[0]);
     case msg::VECTOR_LABEL: return text_arg(Kind::kLabel, v.label());
   }
   fail(std::string(field) + ".form",
@@ -488,7 +491,11 @@ CommandArg force_vector_arg(const msg::ForceVector& v, const char* field) {
       a.kind = Kind::kVector;
       for (const auto& s : v.xyz()) a.scalars.push_back({s.coef(), s.symbol()});
       return a;
-    case msg::VECTOR_ZERO: return scalar_arg(v.xyz()[0]);
+    case msg::VECTOR_ZERO:
+      if (v.xyz()[0].coef() != 0.0 || !v.xyz()[0].symbol().empty()) {
+        fail(std::string(field) + ".xyz", "VECTOR_ZERO holds the number 0 or -0");
+      }
+      return scalar_arg(v.xyz()[0]);
     case msg::VECTOR_LABEL:
       fail(std::string(field) + ".form", "VECTOR_LABEL: a force vector takes no label");
   }

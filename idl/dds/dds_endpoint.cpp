@@ -134,15 +134,20 @@ std::unique_ptr<Channel> make_channel(Topic topic) {
   throw std::logic_error("unknown topic");
 }
 
+template <typename T>
+fdds::TypeSupport type_support() {
+  return fdds::TypeSupport(new typename IdlOf<T>::Support());
+}
+
 fdds::TypeSupport make_type_support(Topic topic) {
   switch (topic) {
-    case Topic::kCommandStream: return fdds::TypeSupport(new msg::CommandStreamPubSubType());
-    case Topic::kCommandStatus: return fdds::TypeSupport(new msg::CommandStatusPubSubType());
-    case Topic::kWorkcellState: return fdds::TypeSupport(new msg::WorkcellStatePubSubType());
-    case Topic::kEnvironmentUpdate: return fdds::TypeSupport(new msg::EnvironmentUpdatePubSubType());
-    case Topic::kAlert: return fdds::TypeSupport(new msg::AlertPubSubType());
-    case Topic::kOperatorControl: return fdds::TypeSupport(new msg::OperatorControlPubSubType());
-    case Topic::kLinkStatistics: return fdds::TypeSupport(new msg::LinkStatisticsPubSubType());
+    case Topic::kCommandStream: return type_support<transport::CommandStream>();
+    case Topic::kCommandStatus: return type_support<transport::CommandStatus>();
+    case Topic::kWorkcellState: return type_support<transport::WorkcellState>();
+    case Topic::kEnvironmentUpdate: return type_support<transport::EnvironmentUpdate>();
+    case Topic::kAlert: return type_support<transport::Alert>();
+    case Topic::kOperatorControl: return type_support<transport::OperatorControl>();
+    case Topic::kLinkStatistics: return type_support<transport::LinkStatistics>();
   }
   throw std::logic_error("unknown topic");
 }

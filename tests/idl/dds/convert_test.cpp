@@ -106,6 +106,19 @@ msg::CommandStream through_cdr(const msg::CommandStream& m) {
   return back;
 }
 
+TEST(ConvertTypeSupport, ASampleWithABadEncapsulationIsDroppedNotThrownIntoTheReader) {
+  // The input tests/fuzz/fuzz_idl found: an OperatorControl payload whose encapsulation is not CDR.
+  const unsigned char bytes[] = {0x00, 0x65, 0x01, 0x72, 0x46, 0x65, 0x53, 0x70, 0x61};
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(sizeof bytes);
+  std::memcpy(payload.data, bytes, sizeof bytes);
+  payload.length = sizeof bytes;
+  msg::OperatorControl sample;
+  msg::OperatorControlPubSubType generated;
+  EXPECT_THROW(generated.deserialize(&payload, &sample), eprosima::fastcdr::exception::Exception);
+  IdlOf<transport::OperatorControl>::Support guarded;
+  EXPECT_FALSE(guarded.deserialize(&payload, &sample));
+}
+
 lang::Stream decoded(const transport::CommandStream& wire) {
   const auto d = lang::from_wire(wire);
   EXPECT_TRUE(d.ok()) << d.error;
@@ -256,6 +269,17 @@ TEST(ConvertCommandErrors, ArgumentCountsAndGroupsMustBeTheConstructs) {
   auto one_group = wire_of("Slide (<0, 0.05, 0>)");
   one_group.groups = {1};  // the explicit form of one group decodes as the empty one
   EXPECT_NO_THROW(to_idl(stream_of({one_group})));
+}
+
+TEST(ConvertCommandErrors, AZeroShorthandHoldingAnotherNumberIsRejected) {
+  // Found by tests/fuzz/fuzz_idl: from_idl took it, and to_idl could not send it back.
+  auto typed = to_idl(stream_of({wire_of("Move (<0.1, 0, 0.2>, 0)"), wire_of("GuardForce (<0, 0, F_contact>, 0)")}));
+  auto bad = typed;
+  bad.commands()[0].args().move().o().xyz({5e-307, 5e-307, 5e-307});
+  EXPECT_THAT(from_idl_error(bad), HasSubstr("commands[0].args.move.o.xyz: VECTOR_ZERO holds 0 or -0"));
+  bad = typed;
+  bad.commands()[1].args().guard_force().tau().xyz()[0].symbol("F_push");
+  EXPECT_THAT(from_idl_error(bad), HasSubstr("commands[1].args.guard_force.tau.xyz: VECTOR_ZERO holds the number 0"));
 }
 
 TEST(ConvertCommandErrors, UnknownEnumeratorsFromAnotherWriterAreRejectedNamingTheField) {
