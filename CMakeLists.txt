@@ -14,6 +14,20 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(TELEPROG_BUILD_TESTS "Build the unit and integration tests" ON)
 option(TELEPROG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(TELEPROG_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; tests/fuzz, scripts/fuzz)" OFF)
+
+# Fuzzing: every target of this build is instrumented for libFuzzer's coverage and checked by
+# AddressSanitizer and UndefinedBehaviorSanitizer; the harnesses link the fuzzer's main.
+if(TELEPROG_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TELEPROG_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # -O1 (what the sanitizers recommend; compiles far faster than -O3) with assertions on, so a
+  # broken invariant is a finding too.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1 -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(TeleprogTargets)
@@ -46,4 +60,7 @@ add_subdirectory(tools)
 
 if(TELEPROG_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(TELEPROG_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
