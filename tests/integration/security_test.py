@@ -151,6 +151,18 @@ def check_control(c, r):
         c.check(secret in cap.data, f"control: {secret.decode()} is readable on the wire without security")
 
 
+def check_secured_run(c, args, tmp, good):
+    """teleprog run --mode distributed --security DIR passes the credentials to all three."""
+    report = os.path.join(tmp, "run_report.json")
+    r = subprocess.run([os.path.join(args.bin, "teleprog"), "run", "--scenario",
+                        os.path.join(args.source, "scenarios/table_touch.yaml"), "--link",
+                        os.path.join(args.source, "configs/links/test_short.yaml"), "--mode", "distributed",
+                        "--security", good, "--domain", str(args.domains[0]), "--report", report],
+                       capture_output=True, text=True, timeout=200)
+    ok = r.returncode == 0 and json.load(open(report))["success"] if os.path.exists(report) else False
+    c.check(ok, f"teleprog run --mode distributed --security succeeds (status {r.returncode}: {r.stderr[-300:]})")
+
+
 def main():
     args = arguments([24, 25])
     c = Checker()
@@ -168,6 +180,7 @@ def main():
         t1 = time.monotonic()
         check_control(c, run_phase(args, tmp, False, good, rogue))
         print(f"secured phase {t1 - t0:.1f} s, control phase {time.monotonic() - t1:.1f} s")
+        check_secured_run(c, args, tmp, good)
         if c.failed:
             for name in sorted(os.listdir(tmp)):
                 if name.endswith(".log"):
