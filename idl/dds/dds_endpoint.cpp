@@ -44,6 +44,29 @@ void load_profiles_once(const std::string& file) {
   g_loaded_profiles.insert(file);
 }
 
+// The participant of the profile, with the security plugins' properties when credentials are
+// given. Fast DDS only says "initialization error" when they are refused: name what to check.
+fdds::DomainParticipant* create_participant(const EndpointOptions& o, const std::string& where) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const auto domain = static_cast<fdds::DomainId_t>(o.domain_id);
+  if (!o.security) return factory->create_participant_with_profile(domain, o.participant_profile);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(o.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no participant profile on " + where);
+  }
+  for (const auto& [name, value] : security_properties(*o.security)) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+  fdds::DomainParticipant* participant = factory->create_participant(domain, qos);
+  if (participant == nullptr) {
+    throw std::runtime_error("DDS Security refused the credentials of '" + o.participant_name + "' on " + where +
+                             " (certificate " + o.security->certificate +
+                             "): check that certificate, governance and permissions come from the same CA "
+                             "(scripts/make-certs DIR) and that the permissions name this certificate's subject");
+  }
+  return participant;
+}
+
 // Per-topic machinery, typed once per message alternative.
 struct Channel {
   virtual ~Channel() = default;
@@ -111,15 +134,20 @@ std::unique_ptr<Channel> make_channel(Topic topic) {
   throw std::logic_error("unknown topic");
 }
 
+template <typename T>
+fdds::TypeSupport type_support() {
+  return fdds::TypeSupport(new typename IdlOf<T>::Support());
+}
+
 fdds::TypeSupport make_type_support(Topic topic) {
   switch (topic) {
-    case Topic::kCommandStream: return fdds::TypeSupport(new msg::CommandStreamPubSubType());
-    case Topic::kCommandStatus: return fdds::TypeSupport(new msg::CommandStatusPubSubType());
-    case Topic::kWorkcellState: return fdds::TypeSupport(new msg::WorkcellStatePubSubType());
-    case Topic::kEnvironmentUpdate: return fdds::TypeSupport(new msg::EnvironmentUpdatePubSubType());
-    case Topic::kAlert: return fdds::TypeSupport(new msg::AlertPubSubType());
-    case Topic::kOperatorControl: return fdds::TypeSupport(new msg::OperatorControlPubSubType());
-    case Topic::kLinkStatistics: return fdds::TypeSupport(new msg::LinkStatisticsPubSubType());
+    case Topic::kCommandStream: return type_support<transport::CommandStream>();
+    case Topic::kCommandStatus: return type_support<transport::CommandStatus>();
+    case Topic::kWorkcellState: return type_support<transport::WorkcellState>();
+    case Topic::kEnvironmentUpdate: return type_support<transport::EnvironmentUpdate>();
+    case Topic::kAlert: return type_support<transport::Alert>();
+    case Topic::kOperatorControl: return type_support<transport::OperatorControl>();
+    case Topic::kLinkStatistics: return type_support<transport::LinkStatistics>();
   }
   throw std::logic_error("unknown topic");
 }
@@ -222,9 +250,7 @@ DdsEndpoint::DdsEndpoint(EndpointOptions options) : impl_(std::make_unique<Impl>
   const std::string where = "DDS domain " + std::to_string(o.domain_id) + " (profiles '" +
                             o.profiles_file + "', participant profile '" + o.participant_profile + "')";
   load_profiles_once(o.profiles_file);
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  impl_->participant = factory->create_participant_with_profile(
-      static_cast<fdds::DomainId_t>(o.domain_id), o.participant_profile);
+  impl_->participant = create_participant(o, where);
   if (impl_->participant == nullptr) throw std::runtime_error("cannot create participant on " + where);
   try {
     impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

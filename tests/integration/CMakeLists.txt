@@ -9,7 +9,7 @@ set_tests_properties(three_processes_exchange_messages_with_the_configured_delay
   LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
 add_test(NAME executables_reject_bad_input_with_file_line_and_field
   COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py
-          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(executables_reject_bad_input_with_file_line_and_field PROPERTIES
   LABELS integration TIMEOUT 120)
 add_test(NAME distributed_and_in_process_runs_agree_on_task_time
@@ -17,3 +17,20 @@ add_test(NAME distributed_and_in_process_runs_agree_on_task_time
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(distributed_and_in_process_runs_agree_on_task_time PROPERTIES
   LABELS integration RUN_SERIAL TRUE TIMEOUT 400)
+
+# DDS Security (issue 19 item 5): participants without credentials or with another CA's neither
+# read a command nor get one executed, and no command text is readable on the wire.
+tp_executable(dds_probe SOURCES dds_probe.cpp DEPS tp_dds tp_lang tp_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_test(NAME dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wire
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 24 25)
+set_tests_properties(dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wire PROPERTIES
+  LABELS integration TIMEOUT 300)
+
+# Across hosts (issue 19 item 8): station, emulator and workcell in three network namespaces
+# joined by veth pairs, configs/dds/multihost.xml edited as the README says.
+add_test(NAME three_hosts_run_the_default_scenario_through_the_emulator_gateway
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 84 85)
+set_tests_properties(three_hosts_run_the_default_scenario_through_the_emulator_gateway PROPERTIES
+  LABELS integration TIMEOUT 300)

@@ -2,6 +2,7 @@
 //              [--mode distributed|in-process] [--seed N] [--report R.json] [--commands-out C.txt]
 //              [--log-level debug]
 #include "common/log/log.h"
+#include "common/runtime/cli.h"
 #include "tools/run/run.h"
 #include "tools/teleprog/command_registry.h"
 
@@ -28,16 +29,21 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
       ->check(CLI::IsMember({"in-process", "distributed"}));
-  run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)");
+  run->add_option("--seed", args->options.seed, "Seed of the link's draws (and recorded)")
+      ->check(teleprog::runtime::non_negative_integer());
   run->add_option("--report", args->report, "Write the report JSON here (docs/report_schema.md)");
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(teleprog::runtime::positive_number());
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,
                   "trace, debug (in-process live runs: every contact change and rollback), info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  // --- DDS Security (issue 19 item 5) ---
+  run->add_option("--security", args->options.security_dir,
+                  "Distributed: DDS Security credentials for all three processes (scripts/make-certs DIR)")
+      ->check(CLI::ExistingDirectory);
   run->callback([args] {
     teleprog::log::set_level(args->log_level);
     const auto report = teleprog::run::run_scenario(args->options);
