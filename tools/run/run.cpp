@@ -1,5 +1,6 @@
 #include "tools/run/run.h"
 
+#include "common/config/config.h"
 #include "common/lang/program_file.h"
 #include "common/runtime/runtime.h"
 #include "common/scenario/scenario.h"
@@ -124,6 +125,16 @@ RunInputs load_run_inputs(const std::string& scenario, const std::string& progra
   if (in.program_path) in.program = lang::load_program_file(*in.program_path);
   station::make_station(in.scenario, in.program, station::options_for("teleprogramming", std::nullopt, &dds::link_frame_size));
   return in;
+}
+
+std::optional<scenario::Scenario> check_scenario_file(const std::string& scenario) {
+  const std::string path = runtime::find_project_file(scenario);
+  const config::Document doc = config::load_file(path);
+  const config::Node root = doc.root();
+  if (!root.has("robot") && !root.has("plan") && !root.has("program")) return std::nullopt;
+  scenario::Scenario s = scenario::load_scenario(path);
+  if (s.plan || s.program) return load_run_inputs(path).scenario;
+  return s;
 }
 
 station::RunReport run_scenario(const RunOptions& o) {

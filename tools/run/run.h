@@ -48,6 +48,13 @@ struct RunInputs {
 /// field at fault (a scenario with neither a plan nor a program, and no program given, among them).
 RunInputs load_run_inputs(const std::string& scenario, const std::string& program = "");
 
+/// What `teleprog world check` rejects: a scenario that can run (it has a `plan:` or a
+/// `program:`) is loaded as load_run_inputs does; one with a `robot:` but nothing to run is
+/// loaded as a whole scenario; a scene-only file (no robot, plan or program: the examples for
+/// world check) is left to the scene loader. Returns the loaded scenario when there is one.
+/// @throws as load_run_inputs.
+std::optional<scenario::Scenario> check_scenario_file(const std::string& scenario);
+
 /// @throws as load_run_inputs, or for a bad link profile, policy or mode.
 station::RunReport run_scenario(const RunOptions& options);
 

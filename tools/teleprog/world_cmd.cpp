@@ -1,6 +1,6 @@
-// `teleprog world check SCENARIO`: loads and validates the whole scenario as `teleprog run` does
-// (run::load_run_inputs: every section, the plan against the scene, the program: it names),
-// then prints every object
+// `teleprog world check SCENARIO`: loads and validates the scenario as `teleprog run` does
+// (run::check_scenario_file: every section, the plan against the scene, the program: it names;
+// a scene-only example just its scene), then prints every object
 // with its feature counts (V/E/F) and the initial contacts of each movable object. When the
 // scenario has a `robot:` section (docs/scene_schema.md) it also places the robot (PUMA 560 +
 // gripper, operator_station/slave) and lists the initial contacts and clearances of its links.
@@ -23,7 +23,7 @@ namespace {
 using namespace teleprog;
 
 int check(const std::string& path) {
-  run::load_run_inputs(path);  // what a run rejects (throws: exit status 2)
+  run::check_scenario_file(path);  // what a run rejects (throws: exit status 2)
   const world::Scene scene = world::load_scene_file(path);
   std::printf("scene %s: %zu objects\n", path.c_str(), scene.objects.size());
   for (const auto& o : scene.objects) {
