@@ -50,6 +50,18 @@ void read_mesh(const config::Node& at, const std::string& path, double scale, Sh
   if (shape.vertices_m.size() < 4) at.fail("mesh file '" + path + "' has fewer than 4 vertices");
 }
 
+}  // namespace
+
+std::string task_flags_error(bool fixed, bool movable, bool pushable) {
+  return fixed && (movable || pushable) ? "an object cannot be fixed and movable or pushable" : "";
+}
+
+std::string pair_error(const std::string& first, const std::string& second) {
+  return first == second ? "a pair needs two different objects" : "";
+}
+
+namespace {
+
 std::vector<std::pair<std::string, std::string>> parse_pairs(const config::Node& root,
                                                              const std::string& key) {
   std::vector<std::pair<std::string, std::string>> pairs;
@@ -60,7 +72,7 @@ std::vector<std::pair<std::string, std::string>> parse_pairs(const config::Node&
     const config::Node p = list.at(i);
     if (!p.is_sequence() || p.size() != 2) p.fail("expected a pair [object, object]");
     std::pair<std::string, std::string> pair{p.at(0).as<std::string>(), p.at(1).as<std::string>()};
-    if (pair.first == pair.second) p.fail("a pair needs two different objects");
+    if (const std::string why = pair_error(pair.first, pair.second); !why.empty()) p.fail(why);
     pairs.push_back(pair);
   }
   return pairs;
@@ -229,8 +241,8 @@ Object parse_object(const config::Node& o, const std::string& base_dir, bool dec
   obj.movable = o.optional<bool>("movable", false);
   obj.pushable = o.optional<bool>("pushable", false);
   if (!o.has("fixed") && (obj.movable || obj.pushable)) obj.fixed = false;
-  if (obj.fixed && (obj.movable || obj.pushable)) {
-    o["fixed"].fail("an object cannot be fixed and movable or pushable");
+  if (const std::string why = task_flags_error(obj.fixed, obj.movable, obj.pushable); !why.empty()) {
+    o["fixed"].fail(why);
   }
   obj.friction = o.optional<double>("friction", 0.5);
   if (obj.friction < 0) o["friction"].fail("friction must be >= 0");

@@ -201,6 +201,13 @@ struct SceneSection {
 /// keys, no objects list, empty or duplicate names, bad shapes or pairs, a failed decomposition).
 SceneSection parse_scene(const config::Node& scene, const std::string& base_dir, bool decompose = true);
 
+/// The scene's task-information rules (§4.7), shared by the file's loader and the station's
+/// on-line task dialogue: "" when an object's flags are consistent, else the reason (an object
+/// cannot be fixed and movable or pushable).
+std::string task_flags_error(bool fixed, bool movable, bool pushable);
+/// "" when [first, second] is a valid collision-list pair, else the reason (two different objects).
+std::string pair_error(const std::string& first, const std::string& second);
+
 struct Scenario {
   std::string source;    ///< the file it came from
   std::string base_dir;  ///< its folder (relative paths resolve against it)

@@ -33,6 +33,17 @@ const Object* WorldModel::object(int b) const {
   return o < 0 ? nullptr : &scene_.objects[static_cast<std::size_t>(o)];
 }
 
+void WorldModel::set_task_flags(const std::string& name, bool fixed, bool movable, bool pushable) {
+  for (auto& o : scene_.objects) {
+    if (o.name != name) continue;
+    o.fixed = fixed;
+    o.movable = movable;
+    o.pushable = pushable;
+    return;
+  }
+  throw std::invalid_argument("set_task_flags: no scene object '" + name + "'");
+}
+
 FrameId WorldModel::add_frame(const std::string& name) {
   frame_names_.push_back(name);
   return static_cast<FrameId>(frame_names_.size()) - 1;

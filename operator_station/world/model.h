@@ -78,6 +78,11 @@ class WorldModel {
   /// The scene object of body b (nullptr for a moving body).
   const Object* object(int b) const;
 
+  /// Task information of scene object `name` (§4.7, the on-line task dialogue): whether it is
+  /// fixed, movable, pushable. The geometry stays. @throws std::invalid_argument naming an
+  /// unknown object.
+  void set_task_flags(const std::string& name, bool fixed, bool movable, bool pushable);
+
   // ---- building (every WorldData made before is then out of date) ----
   /// Adds a frame moved by the caller (e.g. a PUMA link frame); returns its id.
   FrameId add_frame(const std::string& name);

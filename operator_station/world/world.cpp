@@ -116,6 +116,15 @@ void World::move_object(const std::string& name, const Pose& X_WO) {
   configuration_changed();
 }
 
+void World::set_task_flags(const std::string& name, bool fixed, bool movable, bool pushable) {
+  const int b = scene_body("set_task_flags", name, true);
+  if (fixed && data_.placement[static_cast<std::size_t>(b)].frame != kEnvironment) {
+    throw std::invalid_argument("set_task_flags: '" + name + "' rides on E and cannot be fixed");
+  }
+  model_.set_task_flags(name, fixed, movable, pushable);
+  configuration_changed();
+}
+
 void World::set_monitoring(const std::vector<NamePair>& wanted, const std::vector<NamePair>& unwanted) {
   for (const auto* list : {&wanted, &unwanted}) {
     for (const auto& p : *list) {

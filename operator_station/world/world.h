@@ -114,6 +114,12 @@ class World {
   /// first) or on a non-finite pose.
   void move_object(const std::string& name, const Pose& X_WO);
 
+  /// Changes scene object `name`'s task information (fixed, movable, pushable; §4.7) in place:
+  /// grasp and attach check `fixed` from then on; a loop built afterwards reads `pushable`.
+  /// @throws std::invalid_argument when not a scene object, or when it is made fixed while it
+  /// rides on E.
+  void set_task_flags(const std::string& name, bool fixed, bool movable, bool pushable);
+
   // ---- monitored pairs (§5.6) ----
   /// Replaces the wanted and unwanted collision lists (pairs of body names; order free). A pair
   /// of two environment bodies is inactive (nothing moves it). A pair of two moving bodies on
