@@ -141,6 +141,13 @@ class CommandGenerator {
   const GeneratorConfig& config() const { return config_; }
   /// The pose of E in B the commands generated so far take the wrist to (nominally).
   const Pose& nominal_X_BE() const { return remote_.nominal_X_BE; }
+  /// The remote's task frame as the commands generated so far leave it (§8.2): the frame the
+  /// next commands are expressed in until they assign another.
+  struct CurrentFrame {
+    std::string name;  ///< the language's label: "WST" (the wrist), "KB" (the base) or a created frame
+    Pose X_BT = Pose::Identity();  ///< the frame in B (WST: the nominal wrist pose)
+  };
+  CurrentFrame current_frame() const { return {remote_.language().task_frame, remote_.X_B_current()}; }
   /// What the remote knows from the commands generated so far, in the language's terms.
   const lang::ValidatorState& remote_language_state() const { return remote_.language(); }
 

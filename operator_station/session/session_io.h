@@ -13,6 +13,7 @@
 #include "operator_station/master/station_loop.h"
 #include "operator_station/supervisor/supervisor.h"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -50,10 +51,32 @@ struct SubmittedStream {
 enum class Phase : std::uint8_t {
   kRunning,              ///< the operator works, commands flow
   kAwaitingEnvironment,  ///< a remote error: the operator is held until the model is corrected
+  /// A remote error, the model corrected and rolled back: the operator is held until she resumes
+  /// or aborts (SessionConfig::resume = kByOperator; StationSession::operator_resume/abort).
+  kAwaitingOperator,
   kFinished,             ///< the task is done; waiting for the remote's confirmations
   kFailed,               ///< for good (see SessionOutput::failure)
 };
 const char* to_string(Phase phase);
+
+/// The remote's task frame in W (CommandGenerator::current_frame).
+struct TaskFrameView {
+  std::string name = "KB";       ///< the language's label (WST, KB or a created frame)
+  geometry::Pose X_WT = geometry::Pose::Identity();
+};
+
+/// A sensed pose of a model object (an EnvironmentUpdate's X_WO in W).
+struct SensedPose {
+  std::string object;
+  geometry::Pose X_WO = geometry::Pose::Identity();
+};
+
+/// A model object moved to its sensed pose: from where the model had it to where it was sensed.
+struct SensedMove {
+  std::string object;
+  geometry::Pose X_WO_from = geometry::Pose::Identity();
+  geometry::Pose X_WO_to = geometry::Pose::Identity();
+};
 
 /// Everything a consumer needs after a call (display, logs, tests, the scripted operator). The
 /// event lists (streams, alerts, command_changes, remote_error, uplink) hold what the call that
@@ -76,6 +99,17 @@ struct SessionOutput {
   int recoveries = 0;          ///< recoveries so far; each one asks the operator to restart_step
   std::optional<int> restart_step;  ///< the step (StepMark::id) the last recovery restarts
   std::string failure;         ///< kFailed: why
+
+  // What a person at the predictive display needs besides (state after the call, unless noted).
+  TaskFrameView task_frame;             ///< the remote's task frame as the generated commands leave it
+  std::vector<SensedPose> staged;       ///< sensed poses waiting to be applied (no contact to break)
+  std::vector<SensedMove> sensed_moves; ///< event: model objects the call moved to their sensed pose
+  /// The workcell's last reported state (it arrives a one-way delay late) and the mission time it
+  /// was received (-1: none yet).
+  std::optional<transport::WorkcellState> remote_state;
+  double remote_state_received_s = -1;
+  /// The latest LinkStatistics received per direction: [0] uplink, [1] downlink.
+  std::array<std::optional<transport::LinkStatistics>, 2> link;
 };
 
 /// Virtual-world figures of the whole session (for the report).

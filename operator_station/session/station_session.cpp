@@ -58,6 +58,7 @@ const char* to_string(Phase phase) {
   switch (phase) {
     case Phase::kRunning: return "running";
     case Phase::kAwaitingEnvironment: return "awaiting_environment";
+    case Phase::kAwaitingOperator: return "awaiting_operator";
     case Phase::kFinished: return "finished";
     case Phase::kFailed: return "failed";
   }
@@ -96,6 +97,7 @@ void StationSession::begin_call() {
   out_.command_changes.clear();
   out_.remote_error.reset();
   out_.uplink.clear();
+  out_.sensed_moves.clear();
 }
 
 void StationSession::refresh() {
@@ -108,9 +110,11 @@ void StationSession::refresh() {
   out_.failure = failure_.value_or("");
   out_.recoveries = recoveries_;
   changes_.collect(supervisor_.commands(), out_.command_changes);
+  refresh_display();
 }
 
 void StationSession::receive(const transport::Message& message, double now_s) {
+  note_display_message(message, now_s);
   if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
     // An answer to the station's request while it waits for one is the current state; a late
     // answer to a repeated request (slow links) is as old as any other update.
@@ -357,7 +361,6 @@ void StationSession::roll_back_to(int step_id) {
 }
 
 void StationSession::finish_recovery(double now_s) {
-  std::vector<transport::Message>& out = out_.uplink;
   // A failed stream the session did not send (no id known): the step before the current one.
   int step = rollback_.step_of_stream(error_->stream_id, std::max(0, last_step_id_ - 1));
   roll_back_to(step);
@@ -370,7 +373,16 @@ void StationSession::finish_recovery(double now_s) {
   }
   gen_.reset();
   recovered_below_seq_ = next_seq();
-  out.emplace_back(supervisor_.resume(now_s));
+  out_.restart_step = step;
+  if (config_.resume == ResumeBy::kOperator) {
+    phase_ = Phase::kAwaitingOperator;  // rolled back; operator_resume() goes on
+    return;
+  }
+  resume_after_recovery(now_s, step);
+}
+
+void StationSession::resume_after_recovery(double now_s, int step) {
+  out_.uplink.emplace_back(supervisor_.resume(now_s));
   out_.restart_step = step;
   ++recoveries_;
   phase_ = Phase::kRunning;

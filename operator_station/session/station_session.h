@@ -64,12 +64,19 @@ struct SessionModel {
 /// std::invalid_argument naming the file when an object is named kToolName.
 SessionModel model_of(const scenario::Scenario& scenario);
 
+/// Who resumes the session after a remote error, once the model is corrected and rolled back.
+enum class ResumeBy : std::uint8_t {
+  kAutomatic,  ///< the session resumes at once (a scripted client)
+  kOperator,   ///< the session holds (Phase::kAwaitingOperator) until operator_resume/abort
+};
+
 struct SessionConfig {
   SiteParams site;                         ///< world, loop and gripper
   cmdgen::GeneratorConfig generator;
   supervisor::SupervisorConfig supervisor;
   int max_recoveries = 3;                  ///< remote errors recovered before giving up (abort)
   double environment_timeout_s = 10.0;     ///< resend the environment request after this long [s]
+  ResumeBy resume = ResumeBy::kAutomatic;  ///< after a remote error's rollback
 };
 
 class StationSession {
@@ -100,6 +107,19 @@ class StationSession {
   /// The output of the last poll() or step().
   const SessionOutput& output() const { return out_; }
 
+  // ---- the person at the station (station_session_operator.cpp) ----
+  /// The operator resumes after a remote error (Phase::kAwaitingOperator): the workcell is told
+  /// to resume and she restarts output().restart_step. Returns the output (its uplink to publish).
+  /// @throws std::logic_error in any other phase.
+  const SessionOutput& operator_resume(double now_s);
+  /// The operator aborts the task: everything queued and in flight is dropped, the workcell halts
+  /// for good and the session fails ("aborted by the operator"). Returns the output (uplink).
+  /// @throws std::logic_error when the session has failed or finished already.
+  const SessionOutput& operator_abort(double now_s);
+  /// The on-line task dialogue (task_dialogue.h), applied to the virtual world in place.
+  /// @throws std::invalid_argument naming the field (the model is then unchanged).
+  const SessionOutput& edit_task(const TaskEdit& edit);
+
   /// The task is finished, the last stream flushed and every command after the last recovery
   /// confirmed; or the session failed for good.
   bool done() const;
@@ -125,6 +145,10 @@ class StationSession {
   transport::OperatorControl environment_request(double now_s) const;
   void refresh();
   void apply_staged_poses();
+  void resume_after_recovery(double now_s, int step);
+  /// The display's part of the output (station_session_operator.cpp).
+  void refresh_display();
+  void note_display_message(const transport::Message& message, double now_s);
 
   SessionConfig config_;
   SessionModel model_;
@@ -152,6 +176,9 @@ class StationSession {
   bool refusing_ = false;
   std::string traced_contacts_;  // the last contacts trace_contacts logged
   CommandChanges changes_;
+  // The display's part (station_session_operator.cpp).
+  std::vector<geometry::Pose> model_poses_;  // the model's object poses at the last refresh
+  std::string last_held_, last_pushed_;      // what rode on E then
 };
 
 }  // namespace teleprog::session

@@ -276,4 +276,19 @@ void VirtualSite::roll_back(const Pose& X_WE, const Grip& grip) {
   configure();  // which also moves the tool out of any penetration the sensed poses leave
 }
 
+void VirtualSite::edit_task(const TaskEdit& edit) {
+  std::vector<std::string> bodies;
+  for (std::size_t b = 0; b < world_->body_count(); ++b) bodies.push_back(world_->body_name(static_cast<int>(b)));
+  std::vector<std::string> on_E;
+  for (const auto* n : {&grip_.object, &pushed_}) {
+    if (!n->empty()) on_E.push_back(*n);
+  }
+  apply_task_edit(scene_, edit, bodies, kToolName, on_E);
+  if (edit.kind == TaskEdit::Kind::kSetFlags) {
+    const world::Object* o = scene_.find(edit.object);
+    world_->set_task_flags(o->name, o->fixed, o->movable, o->pushable);
+  }
+  configure();  // the lists, the arm's view of the flags and the loop's pushable objects
+}
+
 }  // namespace teleprog::session

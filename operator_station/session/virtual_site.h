@@ -31,6 +31,7 @@
 #include "common/robot/robot_model.h"
 #include "operator_station/master/operator_io.h"
 #include "operator_station/master/station_loop.h"
+#include "operator_station/session/task_dialogue.h"
 #include "operator_station/world/world.h"
 
 #include <map>
@@ -97,6 +98,12 @@ class VirtualSite {
   void apply_staged();
   /// Puts E at X_WE holding `grip`, pushing nothing, the staged poses applied (a rollback).
   void roll_back(const geometry::Pose& X_WE, const Grip& grip);
+  /// The on-line task dialogue (task_dialogue.h): changes the model's task information and
+  /// puts the World in its configuration again (the loop starts afresh, as after any change of
+  /// the model). @throws std::invalid_argument from apply_task_edit; nothing changes then.
+  void edit_task(const TaskEdit& edit);
+  /// The sensed poses staged and not yet applied.
+  const std::map<std::string, geometry::Pose>& staged() const { return staged_; }
   /// Evaluates the World where it is: whether MO has a wanted contact now.
   bool in_contact();
 

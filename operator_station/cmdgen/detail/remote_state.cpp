@@ -99,6 +99,15 @@ Matrix3 RemoteState::R_B_current() const {
   return Matrix3::Identity();  // KB
 }
 
+Pose RemoteState::X_B_current() const {
+  const std::string& current = language().task_frame;
+  if (current == kWrist) return nominal_X_BE;
+  for (const auto& f : frames_) {
+    if (f.name == current) return f.frame.X_BT();
+  }
+  return Pose::Identity();  // KB
+}
+
 void RemoteState::forget() {
   language_ = lang::Validator{};
   vectors_.clear();

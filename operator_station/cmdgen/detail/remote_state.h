@@ -57,6 +57,9 @@ class RemoteState {
 
   /// The axes of the remote's current task frame in B (WST: the nominal wrist; KB: identity).
   Matrix3 R_B_current() const;
+  /// The remote's current task frame in B: origin and axes (WST: the nominal wrist pose; KB and
+  /// no frame assigned: identity).
+  Pose X_B_current() const;
   const lang::ValidatorState& language() const { return language_.state(); }
 
   /// The pose of E (in B) the commands emitted so far take the wrist to, nominally.
