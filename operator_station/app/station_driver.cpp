@@ -27,51 +27,6 @@ class ProgramStation final : public Station {
   ProgramSession session_;
 };
 
-/// The live session with the scripted operator of a scenario's plan as its client.
-class ScriptedStation final : public Station {
- public:
-  ScriptedStation(session::SessionModel model, session::SessionConfig config, scripted::ScriptedClient client)
-      : session_(std::move(model), std::move(config)), client_(std::move(client)) {}
-
-  void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
-
-  std::vector<transport::Message> tick(double now_s) override {
-    std::vector<transport::Message> out;
-    collect(session_.poll(now_s), out);
-    while (session_.cycle_due(now_s)) collect(session_.step(client_.input(session_.output(), now_s)), out);
-    return out;
-  }
-
-  bool done() const override { return session_.done(); }
-  supervisor::RunSummary summary() const override { return session_.summary(); }
-  const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
-  std::vector<SentStream> take_streams() override {
-    std::vector<SentStream> out;
-    out.swap(streams_);
-    return out;
-  }
-  std::optional<supervisor::RemoteError> take_error() override {
-    auto e = std::move(error_);
-    error_.reset();
-    return e;
-  }
-  const session::StationSession* live() const override { return &session_; }
-
- private:
-  void collect(const session::SessionOutput& o, std::vector<transport::Message>& out) {
-    out.insert(out.end(), o.uplink.begin(), o.uplink.end());
-    for (const auto& s : o.streams) {
-      if (s.id != 0) streams_.push_back(SentStream{s.id, s.first_seq, s.stream.commands});
-    }
-    if (o.remote_error) error_ = o.remote_error;
-  }
-
-  session::StationSession session_;
-  scripted::ScriptedClient client_;
-  std::vector<SentStream> streams_;
-  std::optional<supervisor::RemoteError> error_;
-};
-
 /// The station loop for a scripted plan: at least the plan's input rate (seed §10.1: 30 Hz), a
 /// device workspace with room for the plan's motions (the scripted operator does not reindex) and
 /// a wide twist range; the scenario's `station:` section (docs/station_params.md) overrides any.
@@ -85,21 +40,68 @@ master::LoopParams scripted_loop(const scenario::Scenario& s, const scripted::Pl
 }
 
 std::unique_ptr<Station> scripted_station(const scenario::Scenario& s, const StationOptions& o) {
-  scripted::Plan plan = scripted::load_plan(*s.plan);
   session::SessionModel model = session::model_of(s);
-  session::SessionConfig config;
-  config.site.loop = scripted_loop(s, plan);
-  config.site.gripper_opening_m = model.gripper_opening_m;
-  config.supervisor = o.supervisor;
-  config.environment_timeout_s = o.environment_timeout_s;
-  world::Scene with_tool = model.scene;
-  with_tool.objects.push_back(session::tool_object(model.gripper_opening_m, model.X_WE0));
-  scripted::check_plan(plan, with_tool);
-  scripted::ScriptedClient client(std::move(plan), config.site.loop);
-  return std::make_unique<ScriptedStation>(std::move(model), std::move(config), std::move(client));
+  ScriptedSetup setup = scripted_setup(s, model);
+  session::SessionConfig config = live_config(model, o, setup.loop);
+  return std::make_unique<LiveStation>(std::move(model), std::move(config), std::move(setup.client));
 }
 
 }  // namespace
+
+LiveStation::LiveStation(session::SessionModel model, session::SessionConfig config, LiveClient client,
+                         std::function<void(const session::SessionOutput&)> on_output)
+    : session_(std::move(model), std::move(config)), client_(std::move(client)), on_output_(std::move(on_output)) {}
+
+std::vector<transport::Message> LiveStation::tick(double now_s) {
+  std::vector<transport::Message> out;
+  collect(session_.poll(now_s), out);
+  while (session_.cycle_due(now_s)) collect(session_.step(client_(session_.output(), now_s)), out);
+  return out;
+}
+
+std::vector<SentStream> LiveStation::take_streams() {
+  std::vector<SentStream> out;
+  out.swap(streams_);
+  return out;
+}
+
+std::optional<supervisor::RemoteError> LiveStation::take_error() {
+  auto e = std::move(error_);
+  error_.reset();
+  return e;
+}
+
+void LiveStation::collect(const session::SessionOutput& o, std::vector<transport::Message>& out) {
+  out.insert(out.end(), o.uplink.begin(), o.uplink.end());
+  for (const auto& st : o.streams) {
+    if (st.id != 0) streams_.push_back(SentStream{st.id, st.first_seq, st.stream.commands});
+  }
+  if (o.remote_error) error_ = o.remote_error;
+  if (on_output_) on_output_(o);
+}
+
+session::SessionConfig live_config(const session::SessionModel& model, const StationOptions& o,
+                                   const master::LoopParams& loop) {
+  session::SessionConfig config;
+  config.site.loop = loop;
+  config.site.gripper_opening_m = model.gripper_opening_m;
+  config.supervisor = o.supervisor;
+  config.environment_timeout_s = o.environment_timeout_s;
+  return config;
+}
+
+ScriptedSetup scripted_setup(const scenario::Scenario& s, const session::SessionModel& model) {
+  if (!s.plan) throw std::invalid_argument(s.source + ": the scenario has no plan: section");
+  scripted::Plan plan = scripted::load_plan(*s.plan);
+  ScriptedSetup setup;
+  setup.loop = scripted_loop(s, plan);
+  world::Scene with_tool = model.scene;
+  with_tool.objects.push_back(session::tool_object(model.gripper_opening_m, model.X_WE0));
+  scripted::check_plan(plan, with_tool);
+  auto client = std::make_shared<scripted::ScriptedClient>(std::move(plan), setup.loop);
+  setup.client = [client](const session::SessionOutput& seen, double now_s) { return client->input(seen, now_s); };
+  return setup;
+}
 
 StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
                            std::function<std::size_t(const transport::Message&)> wire_size) {

@@ -63,6 +63,52 @@ class Station {
   void fill(RunReport& report) const;
 };
 
+/// A live session's operator: the input for the cycle due at now_s from what the session shows
+/// (scripted::ScriptedClient::input, human::HumanClient::input).
+using LiveClient = std::function<session::SessionInput(const session::SessionOutput& seen, double now_s)>;
+
+/// The live session with its operator client behind the Station interface. `on_output`, when
+/// set, sees the output of every poll() and step() of a tick, in order (a display).
+class LiveStation final : public Station {
+ public:
+  /// @throws std::invalid_argument from session::StationSession.
+  LiveStation(session::SessionModel model, session::SessionConfig config, LiveClient client,
+              std::function<void(const session::SessionOutput&)> on_output = {});
+  void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
+  std::vector<transport::Message> tick(double now_s) override;
+  bool done() const override { return session_.done(); }
+  supervisor::RunSummary summary() const override { return session_.summary(); }
+  const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
+  std::vector<SentStream> take_streams() override;
+  std::optional<supervisor::RemoteError> take_error() override;
+  const session::StationSession* live() const override { return &session_; }
+  /// The session, for a client's decisions between ticks (operator_resume, edit_task, ...): hand
+  /// what they return to collect().
+  session::StationSession& session() { return session_; }
+  /// Takes an output's streams, error and uplink (appended to `out`), as tick() does.
+  void collect(const session::SessionOutput& o, std::vector<transport::Message>& out);
+
+ private:
+  session::StationSession session_;
+  LiveClient client_;
+  std::function<void(const session::SessionOutput&)> on_output_;
+  std::vector<SentStream> streams_;
+  std::optional<supervisor::RemoteError> error_;
+};
+
+/// A live session's configuration for a scenario and run options, with the operator's loop.
+session::SessionConfig live_config(const session::SessionModel& model, const StationOptions& options,
+                                   const master::LoopParams& loop);
+
+/// The scripted operator of a scenario's plan: its loop and its client.
+struct ScriptedSetup {
+  master::LoopParams loop;
+  LiveClient client;
+};
+/// @throws config::Error from the plan (FILE:LINE:COL: field: reason); std::invalid_argument when
+/// the scenario has no plan.
+ScriptedSetup scripted_setup(const scenario::Scenario& scenario, const session::SessionModel& model);
+
 /// The station for a run: `program` when given, else the live session of the scenario's plan
 /// (its scripted operator). @throws std::invalid_argument when neither is there (a scenario
 /// without a plan: the run needs a program) or an option is invalid; config::Error from the plan
