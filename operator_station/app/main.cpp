@@ -6,6 +6,10 @@
 //   operator_station --scenario S.yaml (with a plan:, no --program)
 //       the live session: the scripted operator works in the virtual world, the station
 //       generates the commands, sends and supervises them, recovers from remote errors;
+//   operator_station --scenario S.yaml --ui [--ui-port 8080] [--ui-address 127.0.0.1] [--ui-token T]
+//                    [--operator auto|human|scripted] [--input browser|spacemouse]
+//       the live session shown in a browser (docs/ui_protocol.md): without a plan: (or with
+//       --operator human) the person at the browser is the operator, else the browsers watch;
 //   operator_station   checks the link: Ping command streams, measured round trips.
 // Exit status: 0 success (all pings answered / every command done), 1 failure, 2 bad input.
 #include "common/lang/program_file.h"
@@ -22,6 +26,7 @@
 #include "operator_station/app/station_driver.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "operator_station/session/model_updates.h"
+#include "operator_station/ui/ui_run.h"
 
 #include <algorithm>
 #include <chrono>
@@ -42,6 +47,7 @@ struct Settings {
   std::string program_path, policy = "teleprogramming", link_path, commands_out, report_path, scenario_path;
   std::uint64_t seed = 1;
   double operator_speed_m_per_s = 0.05;
+  tp::ui::UiOptions ui;  // --ui and its flags (add_ui_flags)
 };
 
 /// What the flags name, loaded and checked before anything starts.
@@ -70,6 +76,36 @@ void add_flags(CLI::App& app, Settings& s) {
       ->check(CLI::PositiveNumber);
 }
 
+// ---- the browser display (issue 17): --ui and its flags ----
+void add_ui_flags(CLI::App& app, tp::ui::UiOptions& ui) {
+  app.add_flag("--ui", ui.enabled, "Serve the browser display on the live session of --scenario (prints its URL)");
+  app.add_option("--ui-port", ui.port, "Display: HTTP/WebSocket port")->check(CLI::Range(0, 65535));
+  app.add_option("--ui-address", ui.address, "Display: address to bind (not loopback: needs --ui-token)");
+  app.add_option("--ui-token", ui.token, "Display: a token every connection must present");
+  app.add_option("--operator", ui.operator_kind, "Display: auto (the plan if any, else a person), human, scripted")
+      ->check(CLI::IsMember({"auto", "human", "scripted"}));
+  app.add_option("--input", ui.input, "Display: browser (keys, gamepad, gizmo) or spacemouse (libspnav + spacenavd)")
+      ->check(CLI::IsMember({"browser", "spacemouse"}));
+}
+
+/// The display's live station, or nothing without --ui. @throws std::exception naming the flag.
+std::optional<tp::ui::UiRun> start_display(const Settings& s, const Inputs& in) {
+  if (!s.ui.enabled) {
+    if (s.ui.input != "browser") throw std::invalid_argument("--input " + s.ui.input + " needs --ui (the display's buttons select modes)");
+    return std::nullopt;
+  }
+  if (!in.scenario) throw std::invalid_argument("--ui needs --scenario (the live session it shows)");
+  if (in.program) throw std::invalid_argument("--ui shows a live session: it cannot send --program " + s.program_path);
+  tp::link::LinkProfile link;
+  if (in.link) link = *in.link;
+  else link.name = "(no --link given)";
+  auto run = tp::ui::start_ui(*in.scenario, tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size), link, s.ui);
+  std::printf("the station's display: open %s in a browser\n", run.server->url().c_str());
+  std::fflush(stdout);
+  return run;
+}
+// ---- end of the display's flags ----
+
 /// @throws std::exception naming the file and field at fault.
 Inputs load_inputs(const Settings& s) {
   Inputs in;
@@ -77,7 +113,7 @@ Inputs load_inputs(const Settings& s) {
   if (!s.scenario_path.empty()) in.scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(s.scenario_path));
   if (!s.program_path.empty()) {
     in.program = tp::lang::load_program_file(s.program_path);
-  } else if (in.scenario && !in.scenario->plan) {
+  } else if (in.scenario && !in.scenario->plan && !s.ui.enabled) {
     in.scenario.reset();  // a scenario without a plan and no program: the link check
   }
   return in;
@@ -156,6 +192,9 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
   tp::station::RunReport report;
   report.scenario = s.scenario_path;
   report.program = in.program ? s.program_path : "(live: plan of " + s.scenario_path + ")";
+  if (s.ui.enabled && tp::ui::operator_for(*in.scenario, s.ui.operator_kind) == tp::ui::OperatorKind::kHuman) {
+    report.program = "(live: a person at the browser, " + s.scenario_path + ")";
+  }
   report.link_profile = in.link ? in.link->name : "";
   report.policy = s.policy;
   report.mode = "distributed";
@@ -213,13 +252,16 @@ int main(int argc, char** argv) {
   CLI::App app{"operator_station: the teleprogramming operator station"};
   Settings s;
   add_flags(app, s);
+  add_ui_flags(app, s.ui);
   if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
 
   Inputs in;
   std::unique_ptr<tp::station::Station> station;
+  std::optional<tp::ui::UiRun> display;
   try {
     in = load_inputs(s);
-    if (in.program || in.scenario) {
+    display = start_display(s, in);
+    if (!display && (in.program || in.scenario)) {
       station = tp::station::make_station(in.scenario ? *in.scenario : tp::scenario::Scenario{}, in.program,
                                           tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size));
     }
@@ -234,8 +276,8 @@ int main(int argc, char** argv) {
     tp::dds::DdsEndpoint endpoint(tp::dds::site_endpoint("operator_station", s.process, tp::transport::Direction::kUplink));
     tp::transport::ArrivalLog arrivals;
     if (!wait_for_link(endpoint, clock, s.process, arrivals)) return 1;
-    const int rc = station ? run_station(endpoint, clock, *station, s, in, arrivals)
-                           : run_link_check(endpoint, clock, s, arrivals);
+    tp::station::Station* live = display ? display->station.get() : station.get();
+    const int rc = live ? run_station(endpoint, clock, *live, s, in, arrivals) : run_link_check(endpoint, clock, s, arrivals);
     if (!s.process.received_csv.empty()) arrivals.write_csv(s.process.received_csv);
     return rc;
   } catch (const std::exception& e) {

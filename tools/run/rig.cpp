@@ -7,6 +7,8 @@
 #include "remote_workcell/sim/workcell_sim.h"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 namespace teleprog::run {
 
@@ -59,6 +61,7 @@ bool InProcessRig::tick() {
     link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
     station_.receive(m, now_s);
   }
+  deliver_link_statistics(now_s);
   if (link_up_ && station_.done()) return true;  // before the workcell steps on
   if (link_up_) {
     for (const auto& m : station_.tick(now_s)) to_station.publish(m);
@@ -78,9 +81,30 @@ bool InProcessRig::tick() {
 bool InProcessRig::run(double max_time_s) {
   const double wall_start_s = time::SteadyClock::steady_now_s();
   bool done = false;
-  while (!done && parts_->clock.now_s() < max_time_s) done = tick();
+  const double sim_start_s = parts_->clock.now_s();
+  while (!done && parts_->clock.now_s() < max_time_s) {
+    done = tick();
+    if (options_.paced) pace(wall_start_s, sim_start_s);
+  }
   wall_s_ += time::SteadyClock::steady_now_s() - wall_start_s;
   return done;
+}
+
+void InProcessRig::pace(double wall_start_s, double sim_start_s) const {
+  // Sleeping below a few milliseconds costs more than it keeps: let the clock lead by that much.
+  constexpr double kLead_s = 0.002;
+  const double ahead_s = (parts_->clock.now_s() - sim_start_s) - (time::SteadyClock::steady_now_s() - wall_start_s);
+  if (ahead_s > kLead_s) std::this_thread::sleep_for(std::chrono::duration<double>(ahead_s));
+}
+
+void InProcessRig::deliver_link_statistics(double now_s) {
+  if (options_.link_stats_period_s <= 0 || now_s < next_link_stats_s_) return;
+  for (const auto direction : {transport::Direction::kUplink, transport::Direction::kDownlink}) {
+    transport::LinkStatistics stats = parts_->channel.statistics(direction);
+    stats.header = {"link", link_stats_seq_++, now_s};
+    station_.receive(stats, now_s);
+  }
+  next_link_stats_s_ = now_s + options_.link_stats_period_s;
 }
 
 station::RunReport InProcessRig::report() const {

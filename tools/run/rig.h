@@ -28,6 +28,12 @@ struct RigOptions {
   std::uint64_t seed = 1;  ///< the link's draws
   /// Called with every stream the station submits (for --commands-out).
   std::function<void(const station::SentStream&)> on_stream;
+  /// Paced: the simulated clock advances no faster than the wall clock, so that a person can
+  /// operate the station (teleprog run --ui). Off: as fast as the CPU allows.
+  bool paced = false;
+  /// The station receives the link's LinkStatistics this often [s], as from the link emulator
+  /// (0: never; they are not counted as downlink bytes).
+  double link_stats_period_s = 0.0;
 };
 
 /// The workcell's state period for a link: sparse enough to leave a slow downlink to the
@@ -59,6 +65,10 @@ class InProcessRig {
   /// One physics step of the workcell with the link and the station around it; true when the
   /// station is done (checked once the messages due now reached it, before the workcell steps).
   bool tick();
+  /// Paced runs: sleeps while the simulated clock is ahead of the wall clock since the start.
+  void pace(double wall_start_s, double sim_start_s) const;
+  /// LinkStatistics of both directions to the station when due (link_stats_period_s).
+  void deliver_link_statistics(double now_s);
   struct Parts;
   const scenario::Scenario& scenario_;
   station::Station& station_;
@@ -69,6 +79,8 @@ class InProcessRig {
   std::uint64_t downlink_bytes_ = 0;
   bool link_up_ = false;
   double wall_s_ = 0;
+  double next_link_stats_s_ = 0;
+  std::uint64_t link_stats_seq_ = 1;
 };
 
 }  // namespace teleprog::run

@@ -23,10 +23,21 @@ namespace {
 
 station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
                               const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::link_frame_size));
+  const station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
+  std::optional<ui::UiRun> display;
+  std::unique_ptr<station::Station> made;
+  if (o.ui.enabled) {
+    display = ui::start_ui(scenario, options, profile, o.ui);
+    if (o.on_ui_ready) o.on_ui_ready(display->server->url());
+  } else {
+    made = station::make_station(scenario, program, options);
+  }
+  station::Station* station = display ? display->station.get() : made.get();
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.paced = o.ui.enabled;  // a person works at wall-clock time
+  rig_options.link_stats_period_s = o.ui.enabled ? 1.0 : 0.0;  // as the link emulator's default
   if (!o.commands_out.empty()) {
     commands.open(o.commands_out);
     if (!commands) throw std::runtime_error("cannot write '" + o.commands_out + "'");
@@ -68,6 +79,11 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
                            std::to_string(o.seed), "--report", report_path, "--log-level", "warn", "--rt-priority",
                            "20", "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) args.insert(args.end(), {"--commands-out", o.commands_out});
+  if (o.ui.enabled) {
+    args.insert(args.end(), {"--ui", "--ui-port", std::to_string(o.ui.port), "--ui-address", o.ui.address, "--operator",
+                             o.ui.operator_kind, "--input", o.ui.input});
+    if (!o.ui.token.empty()) args.insert(args.end(), {"--ui-token", o.ui.token});
+  }
   return args;
 }
 
@@ -98,6 +114,10 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
 
 /// The program the run sends: --program, else the scenario's `program:`; none for a live plan.
 std::optional<std::string> program_path_of(const RunOptions& o, const scenario::Scenario& s) {
+  if (o.ui.enabled) {  // the display shows a live session: a person's, or the plan's
+    if (!o.program.empty()) throw std::invalid_argument("--ui drives a live session: it cannot send --program " + o.program);
+    return std::nullopt;
+  }
   if (!o.program.empty()) return runtime::find_project_file(o.program);
   if (s.program) return *s.program;
   if (s.plan) return std::nullopt;
@@ -125,6 +145,9 @@ station::RunReport run_scenario(const RunOptions& o) {
                                                      : distributed(resolved, program_path.value_or(""), link_path, profile);
   report.scenario = o.scenario;
   report.program = program_path ? *program_path : "(live: plan of " + scenario_path + ")";
+  if (o.ui.enabled && ui::operator_for(scenario, o.ui.operator_kind) == ui::OperatorKind::kHuman) {
+    report.program = "(live: a person at the browser, " + scenario_path + ")";
+  }
   report.link_profile = profile.name;
   report.policy = o.policy;
   report.mode = o.mode;

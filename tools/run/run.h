@@ -9,6 +9,9 @@
 
 #include "common/link_profile/link_profile.h"
 #include "operator_station/app/report.h"
+#include "operator_station/ui/ui_run.h"
+
+#include <functional>
 
 #include <string>
 
@@ -30,6 +33,11 @@ struct RunOptions {
   double max_time_s = 900;  ///< mission-time limit
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
+  /// --ui: the browser display on the live session (a person operates it, or watches the
+  /// scenario's plan); in-process runs are then paced at wall-clock time.
+  ui::UiOptions ui;
+  /// Called with the display's URL once its server listens (in-process).
+  std::function<void(const std::string& url)> on_ui_ready;
 };
 
 /// @throws config::Error, std::invalid_argument or std::runtime_error naming the file or value at
