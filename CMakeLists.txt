@@ -43,6 +43,7 @@ add_subdirectory(link_emulator)
 add_subdirectory(operator_station)
 add_subdirectory(remote_workcell)
 add_subdirectory(tools)
+add_subdirectory(web)
 
 if(TELEPROG_BUILD_TESTS)
   add_subdirectory(tests)

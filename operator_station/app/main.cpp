@@ -278,6 +278,10 @@ int main(int argc, char** argv) {
     if (!wait_for_link(endpoint, clock, s.process, arrivals)) return 1;
     tp::station::Station* live = display ? display->station.get() : station.get();
     const int rc = live ? run_station(endpoint, clock, *live, s, in, arrivals) : run_link_check(endpoint, clock, s, arrivals);
+    if (display) {  // the browsers see the end
+      display->station->conclude(clock.now_s());
+      display->server->flush(2.0);
+    }
     if (!s.process.received_csv.empty()) arrivals.write_csv(s.process.received_csv);
     return rc;
   } catch (const std::exception& e) {

@@ -144,6 +144,7 @@ class UiServer::Impl::WsSession : public std::enable_shared_from_this<WsSession>
   }
 
   std::uint64_t id() const { return id_; }
+  bool idle() const { return queue_.empty() || closing_; }
 
  private:
   void read() {
@@ -402,6 +403,23 @@ UiServer::~UiServer() {
     impl_->ioc.stop();
   });
   if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+void UiServer::flush(double timeout_s) {
+  const double until = steady_s() + timeout_s;
+  net::post(impl_->ioc, [this] { impl_->tick(); });
+  for (;;) {
+    std::promise<bool> idle;
+    auto f = idle.get_future();
+    net::post(impl_->ioc, [&] {
+      bool all = true;
+      for (const auto& [id, session] : impl_->sessions) all = all && session->idle();
+      idle.set_value(all);
+    });
+    if (f.wait_for(std::chrono::duration<double>(timeout_s)) != std::future_status::ready || f.get()) return;
+    if (steady_s() > until) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 std::uint16_t UiServer::port() const { return impl_->acceptor.local_endpoint().port(); }

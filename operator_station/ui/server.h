@@ -51,6 +51,10 @@ class UiServer final : public UiPort {
   void reply(std::uint64_t client, bool error, const std::string& code, const std::string& message) override;
   void finish(bool success, const std::string& summary) override;
 
+  /// Sends what the loop handed over last (the final frame, "done") now and waits until every
+  /// client has it, or timeout_s passed: before the process ends.
+  void flush(double timeout_s);
+
   struct Counters {
     std::uint64_t connections = 0;    ///< WebSocket clients accepted so far
     std::uint64_t refused = 0;        ///< requests refused for a missing or wrong token

@@ -19,7 +19,7 @@ OperatorKind operator_for(const scenario::Scenario& s, const std::string& kind) 
 }
 
 std::string default_assets_dir() {
-  return (std::filesystem::path(runtime::executable_dir()) / ".." / "web").lexically_normal().string();
+  return (std::filesystem::path(runtime::executable_dir()) / ".." / "share" / "teleprog" / "web").lexically_normal().string();
 }
 
 UiRun start_ui(const scenario::Scenario& s, const station::StationOptions& options, const link::LinkProfile& link,

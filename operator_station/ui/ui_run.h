@@ -22,14 +22,14 @@ struct UiOptions {
   std::string token;                 ///< --ui-token
   std::string operator_kind = "auto";  ///< --operator: auto (the plan if any, else a person), human, scripted
   std::string input = "browser";     ///< --input: browser (keys, gamepad, gizmo) or spacemouse
-  std::string assets_dir;            ///< the built display ("": <executable dir>/../web)
+  std::string assets_dir;            ///< the built display ("": default_assets_dir())
 };
 
 /// The operator for a scenario: a person unless the scenario has a plan and `operator_kind` is
 /// not "human". @throws std::invalid_argument for an unknown kind, or "scripted" without a plan.
 OperatorKind operator_for(const scenario::Scenario& scenario, const std::string& operator_kind);
 
-/// The built display next to the executables (<executable dir>/../web).
+/// The built display next to the executables (<executable dir>/../share/teleprog/web).
 std::string default_assets_dir();
 
 struct UiRun {

@@ -91,13 +91,16 @@ std::vector<transport::Message> UiStation::tick(double now_s) {
     for (const Inbound& in : port_->take()) handle(in, now_s, out);
   }
   for (auto& m : inner_->tick(now_s)) out.push_back(std::move(m));
-  if (port_ != nullptr && !finished_ && inner_->done()) {
-    finished_ = true;
-    const supervisor::RunSummary s = inner_->summary();
-    port_->publish(inner_->session().output(), now_s);
-    port_->finish(s.success, summary_line(s));
-  }
+  if (inner_->done()) conclude(now_s);
   return out;
+}
+
+void UiStation::conclude(double now_s) {
+  if (port_ == nullptr || finished_) return;
+  finished_ = true;
+  const supervisor::RunSummary s = inner_->summary();
+  send_history(now_s);  // the last statuses arrive after the session's last call
+  port_->finish(s.success, summary_line(s));
 }
 
 void UiStation::show(const session::SessionOutput& o) {

@@ -57,6 +57,10 @@ class UiStation final : public station::Station {
   std::optional<supervisor::RemoteError> take_error() override { return inner_->take_error(); }
   const session::StationSession* live() const override { return inner_->live(); }
 
+  /// The run is over (done, or stopped at mission time now_s): the last state and the summary go
+  /// to the port once (tick() does this when the session is done).
+  void conclude(double now_s);
+
   OperatorKind kind() const { return kind_; }
 
  private:

@@ -47,6 +47,10 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
   }
   InProcessRig rig(scenario, profile, *station, rig_options);
   rig.run(o.max_time_s);
+  if (display) {  // the browsers see the end
+    display->station->conclude(rig.now_s());
+    display->server->flush(2.0);
+  }
   return rig.report();
 }
 
