@@ -61,7 +61,9 @@ void edit_list(world::Scene& scene, const TaskEdit& e, const std::vector<std::st
   if (!contains(bodies, e.pair.second)) fail(e, "pair[1]", "unknown object '" + e.pair.second + "' (known: " + known(bodies) + ")");
   if (const std::string why = scenario::pair_error(e.pair.first, e.pair.second); !why.empty()) fail(e, "pair", why);
   if (add && scene.wanted.empty() && scene.unwanted.empty()) {
-    for (const auto& o : scene.objects) scene.wanted.emplace_back(tool, o.name);  // the defaults (header)
+    for (const auto& o : scene.objects) {  // the defaults (header), but for the pair being edited
+      if (!same_pair({tool, o.name}, e.pair)) scene.wanted.emplace_back(tool, o.name);
+    }
   }
   std::vector<world::NamePair>& list = wanted ? scene.wanted : scene.unwanted;
   std::vector<world::NamePair>& other = wanted ? scene.unwanted : scene.wanted;

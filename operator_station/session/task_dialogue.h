@@ -13,7 +13,8 @@
 // Lists. As in the file, a scene without lists uses the defaults (the held object vs every
 // other object wanted, other moving bodies unwanted; docs/scene_schema.md); once it has lists they
 // replace the defaults. The first pair added to a scene without lists therefore starts from the
-// defaults' pairs while the hand holds nothing: the tool vs every scene object, wanted.
+// defaults' pairs while the hand holds nothing: the tool vs every scene object, wanted (but for
+// the pair being added, which goes where the operator puts it).
 
 #include "operator_station/world/scene.h"
 
