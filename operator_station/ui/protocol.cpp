@@ -20,17 +20,21 @@ constexpr std::array<const char*, 13> kCommandNames = {"hello", "take_control", 
                                                        "grasp", "release", "insert", "finish", "resume",
                                                        "abort", "task_edit", "ping"};
 
-json vec(const Vector3& v) { return json::array({v.x(), v.y(), v.z()}); }
+// Numbers for the display are rounded to a millionth (a micrometre, a microradian's worth of a
+// quaternion, a micronewton): finer than anything shown, and frames a third the size.
+double r6(double x) { return std::round(x * 1e6) / 1e6; }
+
+json vec(const Vector3& v) { return json::array({r6(v.x()), r6(v.y()), r6(v.z())}); }
 
 json pose(const Pose& X) {
   const Eigen::Quaterniond q(X.linear());
   const Vector3 p = X.translation();
-  return {{"p", vec(p)}, {"q", json::array({q.w(), q.x(), q.y(), q.z()})}};
+  return {{"p", vec(p)}, {"q", json::array({r6(q.w()), r6(q.x()), r6(q.y()), r6(q.z())})}};
 }
 
 json pose(const transport::PoseValue& X) {
-  return {{"p", json::array({X.p_m[0], X.p_m[1], X.p_m[2]})},
-          {"q", json::array({X.q_wxyz[0], X.q_wxyz[1], X.q_wxyz[2], X.q_wxyz[3]})}};
+  return {{"p", json::array({r6(X.p_m[0]), r6(X.p_m[1]), r6(X.p_m[2])})},
+          {"q", json::array({r6(X.q_wxyz[0]), r6(X.q_wxyz[1]), r6(X.q_wxyz[2]), r6(X.q_wxyz[3])})}};
 }
 
 json poses(const std::vector<Pose>& Xs) {
@@ -168,10 +172,10 @@ json state_json(const DisplayModel& model, const session::SessionOutput& o) {
   const Vector3 force_W = o.seen.X_WE.linear() * model.R_EH * o.loop.rendered_B.f;
   const supervisor::SupervisorStats& st = o.stats;
   return {{"phase", session::to_string(o.phase)}, {"mode", filter::to_string(o.seen.mode)}, {"X_WE", pose(o.seen.X_WE)},
-          {"held", o.seen.held}, {"bodies", bodies}, {"q_arm", std::vector<double>(o.q_arm.data(), o.q_arm.data() + 6)},
+          {"held", o.seen.held}, {"bodies", bodies}, {"q_arm", json::array({r6(o.q_arm(0)), r6(o.q_arm(1)), r6(o.q_arm(2)), r6(o.q_arm(3)), r6(o.q_arm(4)), r6(o.q_arm(5))})},
           {"X_WL", poses(link_poses_W(model.robot, o.q_arm))}, {"arm_following", o.arm_following},
           {"refusal", o.refusal}, {"device_state", master::to_string(o.loop.device_state)}, {"contacts", contacts},
-          {"force_W", vec(force_W)}, {"force_N", force_W.norm()},
+          {"force_W", vec(force_W)}, {"force_N", r6(force_W.norm())},
           {"task_frame", {{"name", o.task_frame.name}, {"X_WT", pose(o.task_frame.X_WT)}}}, {"staged", staged},
           {"ghost", ghost_json(model, o)}, {"link", link_stats_json(o)},
           {"stats", {{"commands_sent", st.commands_sent}, {"streams_sent", st.streams_sent},

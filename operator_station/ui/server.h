@@ -7,9 +7,9 @@
 //   std::printf("open %s\n", server.url().c_str());
 //   loop: for (auto& in : server.take()) ...; server.publish(session.output(), now);
 //
-// Clients: every browser gets "hello" (the model) and then a "frame" at `frame_rate_hz` while the
-// session changes. One client at a time holds the controls (take_control / release_control); the
-// others watch. A client's bad or oversized message gets an "error" reply and a log line and
+// Clients: every browser gets "hello" (the model) and then a "frame" whenever the session
+// changed, at most at `frame_rate_hz`. One client at a time holds the controls (take_control /
+// release_control); the others watch. A client's bad or oversized message gets an "error" reply and a log line and
 // never stops the session; a client whose queue of unsent messages overflows (it reads too
 // slowly) is disconnected. When the controller's axes are not refreshed within axes_timeout_s (a
 // browser tab that lost focus, a dropped connection) the server zeroes them (a dead man's switch).
@@ -28,7 +28,9 @@ struct ServerOptions {
   std::uint16_t port = 8080;          ///< 0: any free port (tests)
   std::string token;                  ///< every connection must present it ("" none)
   std::string assets_dir;             ///< index.html and the bundle (web/, built into the build tree)
-  double frame_rate_hz = 30.0;        ///< the display's frames per second
+  /// The frame timer: a frame goes out at most this often, and only when the session changed
+  /// (its loop cycles at 30 Hz): twice the cycle rate, so no cycle waits a whole period.
+  double frame_rate_hz = 60.0;
   double axes_timeout_s = 1.0;        ///< the controller's axes are zeroed when older than this
 };
 

@@ -10,7 +10,8 @@
 namespace teleprog::ui {
 namespace {
 
-// Outputs without events are shown at most this often (the display's rate; cycles are shown always).
+// Outputs without events or a new cycle (the ghost, link statistics while the operator is held)
+// are shown at most this often; cycles and events always.
 constexpr double kShowPeriod_s = 1.0 / 30.0;
 
 bool has_events(const session::SessionOutput& o) {

@@ -3,3 +3,5 @@
 tp_gtest(tp_ui_tests SOURCES protocol_test.cpp server_test.cpp human_path_test.cpp
   DEPS tp_ui tp_run tp_session tp_scenario tp_link_profile tp_dds tp_robot tp_world nlohmann_json::nlohmann_json
   LABELS unit)
+# The station loop's cycle with and without a browser client, side by side (scripts/bench).
+tp_benchmark(tp_ui_bench SOURCES ui_bench.cpp DEPS tp_ui tp_run tp_scenario tp_link_profile tp_dds tp_time)
