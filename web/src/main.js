@@ -134,6 +134,7 @@ function updateBar() {
 const INPUT_PERIOD_MS = 20;
 function inputLoop() {
   scene.gizmo.enabled = haveControls();
+  scene.gizmo.getHelper().visible = haveControls();
   input.gizmo = scene.gizmoOffset();
   state.held = input.poll(performance.now(), haveControls());
 }

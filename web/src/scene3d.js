@@ -74,9 +74,9 @@ export class Scene3D {
     this.scene.background = new THREE.Color(0x20252d);
     this.camera = new THREE.PerspectiveCamera(45, 1, 0.01, 50);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.set(1.9, -1.5, 1.0);
+    this.camera.position.set(1.45, -1.1, 0.62);
     this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.target.set(0.6, -0.15, 0.15);
+    this.controls.target.set(0.62, -0.15, 0.16);
     this.controls.update();
     this.viewChanged = true;
     this.controls.addEventListener('change', () => { this.viewChanged = true; });
@@ -100,7 +100,7 @@ export class Scene3D {
     this.gizmoProxy = new THREE.Object3D();
     this.scene.add(this.gizmoProxy);
     this.gizmo = new TransformControls(this.camera, canvas);
-    this.gizmo.setSize(0.7);
+    this.gizmo.setSize(0.45);
     this.gizmo.attach(this.gizmoProxy);
     this.gizmo.addEventListener('dragging-changed', (e) => {
       this.controls.enabled = !e.value;
@@ -196,7 +196,7 @@ export class Scene3D {
       for (let i = 1; i + 1 < pts.length; ++i) for (const p of [pts[0], pts[i], pts[i + 1]]) pos.push(p.x, p.y, p.z);
       const g = new THREE.BufferGeometry();
       g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
-      return new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: yellow, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthTest: false }));
+      return new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: yellow, transparent: true, opacity: 0.3, side: THREE.DoubleSide, depthTest: false }));
     }
     if (f.type === 'edge' && shape.edges[f.index]) {
       const [a, b] = shape.edges[f.index];
@@ -211,6 +211,13 @@ export class Scene3D {
     return null;
   }
 
+  // An arrow drawn over everything (the normals and the force are inside the gripper).
+  static arrow(dir, at, length, color, head, width) {
+    const a = new THREE.ArrowHelper(dir, at, length, color, head, width);
+    a.traverse((o) => { if (o.material) { o.material.depthTest = false; o.material.transparent = true; } o.renderOrder = 10; });
+    return a;
+  }
+
   drawOverlays(frame) {
     for (const c of this.overlays.children) c.geometry?.dispose?.();
     this.overlays.clear();
@@ -220,13 +227,13 @@ export class Scene3D {
         if (h) { h.renderOrder = 5; this.overlays.add(h); }
       }
       const n = new THREE.Vector3(...c.n_W);
-      this.overlays.add(new THREE.ArrowHelper(n, new THREE.Vector3(...c.p_W), 0.06, 0x3ce07a, 0.015, 0.008));
+      this.overlays.add(Scene3D.arrow(n, new THREE.Vector3(...c.p_W), 0.06, 0x3ce07a, 0.015, 0.008));
     }
     const f = new THREE.Vector3(...frame.force_W);
     if (frame.force_N > 0.05) {
       const at = frame.contacts.length ? new THREE.Vector3(...frame.contacts[0].p_W) : new THREE.Vector3(...frame.X_WE.p);
       const len = Math.min(0.25, 0.01 * frame.force_N + 0.02);  // 1 cm per newton
-      this.overlays.add(new THREE.ArrowHelper(f.clone().normalize(), at, len, 0xff4040, 0.02, 0.012));
+      this.overlays.add(Scene3D.arrow(f.clone().normalize(), at, len, 0xff4040, 0.02, 0.012));
     }
   }
 

@@ -57,10 +57,10 @@ export class Timeline {
       ctx.fillText(`${t.toFixed(0)} s`, X(t) - 10, bottom + 15);
     }
     const tau = this.upDelay;
-    for (const [t, label, color] of [[now, 'now', '#ffffff'], [now - tau, 'now − τ', '#46c8ff']]) {
+    for (const [t, label, color, dx] of [[now, 'now', '#ffffff', 3], [now - tau, 'now − τ', '#46c8ff', -44]]) {
       ctx.fillStyle = color;
       ctx.fillRect(X(t), top - 6, 1, bottom - top + 6);
-      ctx.fillText(label, X(t) + 3, top - 6 + 10);
+      ctx.fillText(label, X(t) + dx, top - 6 + 10);
     }
     const recent = [...this.commands.values()].filter((k) => (k.finished_s < 0 || k.finished_s === undefined || k.finished_s > t0) && k.submitted_s < t1)
       .sort((a, b) => a.seq - b.seq).slice(-24);
@@ -83,9 +83,11 @@ export class Timeline {
       }
       ctx.fillStyle = STATE_COLOR[k.state] || '#999';
       ctx.fillRect(X(end) - 3, y + 1, 4, rowH - 2);
-      if (rowH >= 9) {
+      if (rowH >= 6) {
         ctx.fillStyle = '#c8d0da';
-        ctx.fillText(`${k.seq} ${k.op}`, 4, y + rowH - 2);
+        ctx.font = `${Math.min(11, rowH + 1)}px system-ui`;
+        ctx.fillText(`${k.seq} ${k.op}`, 4, y + rowH - 1);
+        ctx.font = '11px system-ui';
       }
     });
     const n = this.counts();
