@@ -26,7 +26,7 @@
 #include "operator_station/app/station_driver.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "operator_station/session/model_updates.h"
-#include "operator_station/ui/ui_run.h"
+#include "operator_station/ui/ui_flags.h"
 
 #include <algorithm>
 #include <chrono>
@@ -76,18 +76,7 @@ void add_flags(CLI::App& app, Settings& s) {
       ->check(CLI::PositiveNumber);
 }
 
-// ---- the browser display (issue 17): --ui and its flags ----
-void add_ui_flags(CLI::App& app, tp::ui::UiOptions& ui) {
-  app.add_flag("--ui", ui.enabled, "Serve the browser display on the live session of --scenario (prints its URL)");
-  app.add_option("--ui-port", ui.port, "Display: HTTP/WebSocket port")->check(CLI::Range(0, 65535));
-  app.add_option("--ui-address", ui.address, "Display: address to bind (not loopback: needs --ui-token)");
-  app.add_option("--ui-token", ui.token, "Display: a token every connection must present");
-  app.add_option("--operator", ui.operator_kind, "Display: auto (the plan if any, else a person), human, scripted")
-      ->check(CLI::IsMember({"auto", "human", "scripted"}));
-  app.add_option("--input", ui.input, "Display: browser (keys, gamepad, gizmo) or spacemouse (libspnav + spacenavd)")
-      ->check(CLI::IsMember({"browser", "spacemouse"}));
-}
-
+// ---- the browser display (issue 17): --ui and its flags (operator_station/ui/ui_flags.h) ----
 /// The display's live station, or nothing without --ui. @throws std::exception naming the flag.
 std::optional<tp::ui::UiRun> start_display(const Settings& s, const Inputs& in) {
   if (!s.ui.enabled) {
@@ -252,7 +241,7 @@ int main(int argc, char** argv) {
   CLI::App app{"operator_station: the teleprogramming operator station"};
   Settings s;
   add_flags(app, s);
-  add_ui_flags(app, s.ui);
+  tp::ui::add_ui_flags(app, s.ui);
   if (auto rc = tp::runtime::parse_command_line(app, argc, argv)) return *rc;
 
   Inputs in;

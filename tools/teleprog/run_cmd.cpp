@@ -4,6 +4,7 @@
 //              [--operator auto|human|scripted] [--input browser|spacemouse]]
 #include "common/log/log.h"
 #include "tools/run/run.h"
+#include "operator_station/ui/ui_flags.h"
 #include "tools/teleprog/command_registry.h"
 
 #include <CLI/CLI.hpp>
@@ -19,20 +20,6 @@ struct RunArgs {
   std::string log_level = "info";
 };
 
-// ---- the browser display (issue 17): --ui and its flags ----
-void add_ui_flags(CLI::App& run, teleprog::ui::UiOptions& ui) {
-  run.add_flag("--ui", ui.enabled,
-               "Serve the browser display on the live session (a person operates it, or watches the plan); "
-               "in-process runs are paced at wall-clock time");
-  run.add_option("--ui-port", ui.port, "Display: HTTP/WebSocket port")->check(CLI::Range(0, 65535));
-  run.add_option("--ui-address", ui.address, "Display: address to bind (not loopback: needs --ui-token)");
-  run.add_option("--ui-token", ui.token, "Display: a token every connection must present");
-  run.add_option("--operator", ui.operator_kind, "Display: auto (the plan if any, else a person), human, scripted")
-      ->check(CLI::IsMember({"auto", "human", "scripted"}));
-  run.add_option("--input", ui.input, "Display: browser (keys, gamepad, gizmo) or spacemouse (libspnav)")
-      ->check(CLI::IsMember({"browser", "spacemouse"}));
-}
-// ---- end of the display's flags ----
 
 teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
@@ -54,7 +41,7 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--log-level", args->log_level,
                   "trace, debug (in-process live runs: every contact change and rollback), info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  add_ui_flags(*run, args->options.ui);
+  teleprog::ui::add_ui_flags(*run, args->options.ui);  // the browser display (issue 17)
   run->callback([args, run] {
     teleprog::log::set_level(args->log_level);
     if (args->options.ui.enabled && run->count("--max-time") == 0) args->options.max_time_s = 3600;  // a person

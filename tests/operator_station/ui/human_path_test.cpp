@@ -7,6 +7,7 @@
 #include "common/link_profile/link_profile.h"
 #include "common/scenario/scenario.h"
 #include "idl/dds/dds_endpoint.h"
+#include "operator_station/ui/ui_run.h"
 #include "operator_station/ui/ui_station.h"
 #include "tests/operator_station/ui/fake_port.h"
 #include "tools/run/rig.h"
@@ -162,6 +163,66 @@ TEST(HumanPath, TaskDialogueEditsAreValidatedAndAppliedInPlace) {
   EXPECT_TRUE(table->pushable);
   EXPECT_FALSE(table->fixed);
   EXPECT_TRUE(p.station->live()->model().find("table")->pushable);
+}
+
+}  // namespace
+}  // namespace teleprog::ui
+
+namespace teleprog::ui {
+namespace {
+
+TEST(Spectators, TheScriptedPlanRunsAsWithoutADisplayAndTheDisplayWatchesIt) {
+  const auto s = scenario::load_scenario(kSource + "/scenarios/table_slide.yaml");
+  const auto profile = link::load_profile(kSource + "/configs/links/test_short.yaml");
+  const auto options = station::options_for("teleprogramming", profile, &dds::link_frame_size);
+  auto watched = UiStation::make(s, options, operator_for(s, "auto"));
+  EXPECT_EQ(watched->kind(), OperatorKind::kScripted);
+  testing::FakePort port;
+  watched->attach(&port);
+  run::InProcessRig with_display(s, profile, *watched);
+  ASSERT_TRUE(with_display.run(120));
+  auto plain = station::make_station(s, std::nullopt, options);
+  run::InProcessRig without(s, profile, *plain);
+  ASSERT_TRUE(without.run(120));
+  EXPECT_TRUE(watched->summary().success);
+  // The same commands at the same times: watching changes nothing.
+  ASSERT_EQ(watched->commands().size(), plain->commands().size());
+  for (std::size_t i = 0; i < plain->commands().size(); ++i) {
+    EXPECT_EQ(watched->commands()[i].command.op, plain->commands()[i].command.op);
+    EXPECT_EQ(watched->commands()[i].finished_s, plain->commands()[i].finished_s);
+  }
+  EXPECT_GT(port.published, 100);
+  port.send(R"({"type":"mode","mode":"slide"})", 2);
+  watched->tick(with_display.now_s());
+  ASSERT_FALSE(port.replies.empty());
+  EXPECT_EQ(port.replies.back().code, "spectator");
+}
+
+TEST(StartUi, ASpaceMouseThatIsNotThereIsSaidPlainly) {
+  const auto s = scenario::load_scenario(kSource + "/scenarios/table_slide.yaml");
+  UiOptions o;
+  o.enabled = true;
+  o.operator_kind = "human";
+  o.input = "spacemouse";
+  o.port = 0;
+  try {
+    start_ui(s, station::StationOptions{}, link::LinkProfile{}, o);
+    GTEST_SKIP() << "a SpaceMouse and spacenavd are present on this machine";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--input spacemouse: no SpaceMouse:"), std::string::npos) << what;
+    EXPECT_TRUE(what.find("libspnav") != std::string::npos || what.find("spacenavd") != std::string::npos) << what;
+  }
+}
+
+TEST(StartUi, TheOperatorIsAPersonWithoutAPlanAndScriptedOnlyWithOne) {
+  const auto with_plan = scenario::load_scenario(kSource + "/scenarios/table_slide.yaml");
+  const auto without = scenario::load_scenario(kSource + "/tests/web/table_slide_low.yaml");
+  EXPECT_EQ(operator_for(with_plan, "auto"), OperatorKind::kScripted);
+  EXPECT_EQ(operator_for(with_plan, "human"), OperatorKind::kHuman);
+  EXPECT_EQ(operator_for(without, "auto"), OperatorKind::kHuman);
+  EXPECT_THROW(operator_for(without, "scripted"), std::invalid_argument);
+  EXPECT_THROW(operator_for(without, "robot"), std::invalid_argument);
 }
 
 }  // namespace
