@@ -6,7 +6,9 @@ set(TP_WEB_OUT ${PROJECT_BINARY_DIR}/share/teleprog/web)
 set(TP_ESBUILD ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.bin/esbuild)
 file(GLOB TP_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.js)
 find_program(TP_NODE node)
-if(TP_NODE AND EXISTS ${TP_ESBUILD})
+# Globbed so that a later `npm ci` makes the next build configure again and bundle the display.
+file(GLOB TP_ESBUILD_FOUND CONFIGURE_DEPENDS ${TP_ESBUILD})
+if(TP_NODE AND TP_ESBUILD_FOUND)
   add_custom_command(
     OUTPUT ${TP_WEB_OUT}/app.js ${TP_WEB_OUT}/index.html ${TP_WEB_OUT}/style.css
     COMMAND ${TP_ESBUILD} ${CMAKE_CURRENT_SOURCE_DIR}/src/main.js --bundle --format=esm --target=es2020 --minify
