@@ -79,10 +79,8 @@ void add_flags(CLI::App& app, Settings& s) {
 // ---- the browser display (issue 17): --ui and its flags (operator_station/ui/ui_flags.h) ----
 /// The display's live station, or nothing without --ui. @throws std::exception naming the flag.
 std::optional<tp::ui::UiRun> start_display(const Settings& s, const Inputs& in) {
-  if (!s.ui.enabled) {
-    if (s.ui.input != "browser") throw std::invalid_argument("--input " + s.ui.input + " needs --ui (the display's buttons select modes)");
-    return std::nullopt;
-  }
+  tp::ui::check_flags_without_ui(s.ui);
+  if (!s.ui.enabled) return std::nullopt;
   if (!in.scenario) throw std::invalid_argument("--ui needs --scenario (the live session it shows)");
   if (in.program) throw std::invalid_argument("--ui shows a live session: it cannot send --program " + s.program_path);
   tp::link::LinkProfile link;

@@ -18,6 +18,13 @@ OperatorKind operator_for(const scenario::Scenario& s, const std::string& kind) 
   throw std::invalid_argument("--operator: unknown operator '" + kind + "' (expected auto, human or scripted)");
 }
 
+void check_flags_without_ui(const UiOptions& o) {
+  if (o.enabled) return;
+  // A person operates through the display (its buttons select modes, its view is all she sees).
+  if (o.operator_kind == "human") throw std::invalid_argument("--operator human needs --ui (a person operates through the display)");
+  if (o.input != "browser") throw std::invalid_argument("--input " + o.input + " needs --ui (the display's buttons select modes)");
+}
+
 std::string default_assets_dir() {
   return (std::filesystem::path(runtime::executable_dir()) / ".." / "share" / "teleprog" / "web").lexically_normal().string();
 }

@@ -29,6 +29,10 @@ struct UiOptions {
 /// not "human". @throws std::invalid_argument for an unknown kind, or "scripted" without a plan.
 OperatorKind operator_for(const scenario::Scenario& scenario, const std::string& operator_kind);
 
+/// The flags that mean something only with --ui (--operator human, --input spacemouse) given
+/// without it. @throws std::invalid_argument naming the flag; a no-op when `ui.enabled`.
+void check_flags_without_ui(const UiOptions& ui);
+
 /// The built display next to the executables (<executable dir>/../share/teleprog/web).
 std::string default_assets_dir();
 

@@ -136,6 +136,7 @@ station::RunReport run_scenario(const RunOptions& o) {
     throw std::invalid_argument("unknown mode '" + o.mode + "' (expected distributed or in-process)");
   }
   supervisor::policy_from_name(o.policy);  // validates the name
+  ui::check_flags_without_ui(o.ui);
   const std::string scenario_path = runtime::find_project_file(o.scenario);
   const std::string link_path = runtime::find_project_file(o.link);
   const auto scenario = scenario::load_scenario(scenario_path);

@@ -215,6 +215,25 @@ TEST(StartUi, ASpaceMouseThatIsNotThereIsSaidPlainly) {
   }
 }
 
+TEST(StartUi, APersonOrASpaceMouseWithoutTheDisplayIsRefusedNamingTheFlag) {
+  UiOptions o;
+  EXPECT_NO_THROW(check_flags_without_ui(o));
+  o.operator_kind = "scripted";  // what a run without a display does anyway
+  EXPECT_NO_THROW(check_flags_without_ui(o));
+  o.operator_kind = "human";
+  EXPECT_THROW(check_flags_without_ui(o), std::invalid_argument);
+  o.enabled = true;
+  EXPECT_NO_THROW(check_flags_without_ui(o));
+  o = UiOptions{};
+  o.input = "spacemouse";
+  try {
+    check_flags_without_ui(o);
+    ADD_FAILURE() << "--input spacemouse without --ui was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--input spacemouse needs --ui"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StartUi, TheOperatorIsAPersonWithoutAPlanAndScriptedOnlyWithOne) {
   const auto with_plan = scenario::load_scenario(kSource + "/scenarios/table_slide.yaml");
   const auto without = scenario::load_scenario(kSource + "/tests/web/table_slide_low.yaml");
