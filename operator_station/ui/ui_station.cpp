@@ -4,6 +4,7 @@
 #include "common/scenario/scenario.h"
 #include "operator_station/master/loop_config.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -24,7 +25,9 @@ std::string summary_line(const supervisor::RunSummary& s) {
                              std::to_string(s.stats.errors_detected) + " remote errors, " +
                              std::to_string(s.stats.recoveries) + " recoveries";
   if (s.success) {
-    return "task done in " + (s.task_time_s ? std::to_string(*s.task_time_s) : std::string("?")) + " s: " + counts;
+    char time[32] = "?";
+    if (s.task_time_s) std::snprintf(time, sizeof time, "%.2f", *s.task_time_s);
+    return "task done in " + std::string(time) + " s: " + counts;
   }
   return "task failed: " + s.failure_reason + " (" + counts + ")";
 }

@@ -48,7 +48,8 @@ export class Timeline {
     ctx.fillStyle = '#161a20';
     ctx.fillRect(0, 0, w, h);
     const left = 70, right = w - 10, top = 18, bottom = h - 36;
-    const t0 = now - WINDOW_BEFORE_S, t1 = now + WINDOW_AFTER_S;
+    // Mission time starts at 0: until the window is full, "now" walks right from the left edge.
+    const t0 = Math.max(-1, now - WINDOW_BEFORE_S), t1 = t0 + WINDOW_BEFORE_S + WINDOW_AFTER_S;
     const X = (t) => left + (t - t0) / (t1 - t0) * (right - left);
     ctx.font = '11px system-ui';
     ctx.fillStyle = '#8d99a8';
