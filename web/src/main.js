@@ -18,7 +18,7 @@ function setText(id, text) {
 
 const state = {
   hello: null, frame: null, client: 0, controller: 0, done: null, bytes: 0, messages: 0,
-  alerts: [], errors: [], notices: [], linkPrev: [], keyLatencyMs: [], probe: null, frames: 0,
+  alerts: [], errors: [], notices: [], linkPrev: [], keyLatencyMs: [], keyArrivalMs: [], probe: null, frames: 0,
   connected: false, startMs: performance.now(),
 };
 window.teleprog = state;
@@ -76,9 +76,15 @@ function showBanner(text) {
   $('banner').hidden = false;
 }
 
+// The tool 0.1 mm away from where it was at the key press (latency probes).
+const probeMoved = (f) => Math.hypot(...f.X_WE.p.map((v, i) => v - state.probe.X0[i])) > 1e-4;
+
 function onFrame(f) {
   state.frame = f;
   state.frames += 1;
+  // The key press to the first frame with the tool moved, as it arrives (before it is drawn): the
+  // station's and the socket's part of the latency.
+  if (state.probe && state.probe.arrivedMs === undefined && probeMoved(f)) state.probe.arrivedMs = performance.now() - state.probe.t0;
   const ev = f.events;
   timeline.take(ev.commands, f.t_s);
   if (ev.sensed_moves.length) scene.startMoves(ev.sensed_moves, performance.now());
@@ -152,9 +158,9 @@ function loop() {
   updateBar();
   if (fresh || scene.needsRender(now)) scene.render();  // on demand: a new frame, the camera or an animation
   if (f && state.probe) {
-    const moved = Math.hypot(...f.X_WE.p.map((v, i) => v - state.probe.X0[i]));
-    if (moved > 1e-4) {  // the tool drawn 0.1 mm away from where it was at the key press
+    if (probeMoved(f)) {  // the tool drawn moved
       state.keyLatencyMs.push(performance.now() - state.probe.t0);
+      state.keyArrivalMs.push(state.probe.arrivedMs);
       state.probe = null;
     } else if (now - state.probe.t0 > 5000) state.probe = null;
   }

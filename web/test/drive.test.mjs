@@ -68,13 +68,19 @@ test('a person drives table_slide by keyboard in the browser', { timeout: 240000
         await page.waitForTimeout(220);
       }
       await page.waitForTimeout(300);
-      const s = await page.evaluate(() => ({ x: window.teleprog.frame.X_WE.p[0], mode: window.teleprog.frame.mode, lat: window.teleprog.keyLatencyMs }));
+      const s = await page.evaluate(() => ({ x: window.teleprog.frame.X_WE.p[0], mode: window.teleprog.frame.mode, lat: window.teleprog.keyLatencyMs,
+        arrival: window.teleprog.keyArrivalMs, renderMs: window.teleprog.renderMs }));
       assert.equal(s.mode, 'free_general');
       assert.ok(s.x > x0 + 0.005, `the tool moved ${(s.x - x0).toFixed(4)} m along +x`);
       assert.ok(s.lat.length >= 10, `${s.lat.length} latency samples`);
       const median = percentile(s.lat, 0.5), p99 = percentile(s.lat, 0.99);
-      fs.writeFileSync(path.join(out, 'key_latency.json'), JSON.stringify({ samples_ms: s.lat, median_ms: median, p99_ms: p99 }, null, 1));
-      console.log(`key press to moved tool on screen: median ${median.toFixed(1)} ms, p99 ${p99.toFixed(1)} ms over ${s.lat.length} presses`);
+      // Of which: the key press to the moved tool's frame arriving (input timer, socket, station
+      // cycle, frame timer), the rest the page's drawing.
+      const arrivalMedian = percentile(s.arrival, 0.5), arrivalP99 = percentile(s.arrival, 0.99);
+      fs.writeFileSync(path.join(out, 'key_latency.json'), JSON.stringify({ samples_ms: s.lat, median_ms: median, p99_ms: p99,
+        arrival_samples_ms: s.arrival, arrival_median_ms: arrivalMedian, arrival_p99_ms: arrivalP99 }, null, 1));
+      console.log(`key press to moved tool on screen: median ${median.toFixed(1)} ms, p99 ${p99.toFixed(1)} ms over ${s.lat.length} presses; ` +
+        `to its frame arriving: median ${arrivalMedian.toFixed(1)} ms, p99 ${arrivalP99.toFixed(1)} ms`);
       // Back over the middle of the table.
       await page.keyboard.down('KeyA');
       await until(page, (x) => window.teleprog.frame.X_WE.p[0] < x + 0.002, x0, 20000);
