@@ -67,7 +67,8 @@ export class Panel {
       return btn;
     };
     body.append(el('div', { textContent: this.scene.wanted.length || this.scene.unwanted.length ? 'collision lists:' : 'collision lists: the defaults (§4.7)' }), pairs,
-      el('div', {}, 'pair with ', others, ' ', add('wanted'), add('unwanted')));
+      others.options.length ? el('div', {}, 'pair with ', others, ' ', add('wanted'), add('unwanted'))
+        : el('div', { textContent: 'no other object to pair it with' }));
   }
 
   insertDialog() {
