@@ -24,10 +24,21 @@ namespace {
 
 station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
                               const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::link_frame_size));
+  const station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
+  std::optional<ui::UiRun> display;
+  std::unique_ptr<station::Station> made;
+  if (o.ui.enabled) {
+    display = ui::start_ui(scenario, options, profile, o.ui);
+    if (o.on_ui_ready) o.on_ui_ready(display->server->url());
+  } else {
+    made = station::make_station(scenario, program, options);
+  }
+  station::Station* station = display ? display->station.get() : made.get();
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.paced = o.ui.enabled;  // a person works at wall-clock time
+  rig_options.link_stats_period_s = o.ui.enabled ? 1.0 : 0.0;  // as the link emulator's default
   if (!o.commands_out.empty()) {
     commands.open(o.commands_out);
     if (!commands) throw std::runtime_error("cannot write '" + o.commands_out + "'");
@@ -37,6 +48,10 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
   }
   InProcessRig rig(scenario, profile, *station, rig_options);
   rig.run(o.max_time_s);
+  if (display) {  // the browsers see the end
+    display->station->conclude(rig.now_s());
+    display->server->flush(2.0);
+  }
   return rig.report();
 }
 
@@ -75,6 +90,11 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
                            std::to_string(o.seed), "--report", report_path, "--log-level", "warn", "--rt-priority",
                            "20", "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) args.insert(args.end(), {"--commands-out", o.commands_out});
+  if (o.ui.enabled) {
+    args.insert(args.end(), {"--ui", "--ui-port", std::to_string(o.ui.port), "--ui-address", o.ui.address, "--operator",
+                             o.ui.operator_kind, "--input", o.ui.input});
+    if (!o.ui.token.empty()) args.insert(args.end(), {"--ui-token", o.ui.token});
+  }
   return with_security(o, std::move(args));
 }
 
@@ -137,6 +157,17 @@ std::optional<scenario::Scenario> check_scenario_file(const std::string& scenari
   return s;
 }
 
+/// A display's run is a live session (a person's, or the plan's scripted operator's): no
+/// teleprogram to send, so only the scenario is loaded; any other run as load_run_inputs.
+RunInputs inputs_of(const RunOptions& o) {
+  if (!o.ui.enabled) return load_run_inputs(o.scenario, o.program);
+  if (!o.program.empty()) throw std::invalid_argument("--ui drives a live session: it cannot send --program " + o.program);
+  RunInputs in;
+  in.scenario_path = runtime::find_project_file(o.scenario);
+  in.scenario = scenario::load_scenario(in.scenario_path);
+  return in;
+}
+
 station::RunReport run_scenario(const RunOptions& o) {
   if (o.mode != "in-process" && o.mode != "distributed") {
     throw std::invalid_argument("unknown mode '" + o.mode + "' (expected distributed or in-process)");
@@ -145,15 +176,19 @@ station::RunReport run_scenario(const RunOptions& o) {
   if (!o.security_dir.empty() && o.mode != "distributed") {
     throw std::invalid_argument("--security secures the DDS traffic of --mode distributed; an in-process run has none");
   }
+  ui::check_flags_without_ui(o.ui);
   const std::string link_path = runtime::find_project_file(o.link);
   const auto profile = link::load_profile(link_path);
-  const RunInputs in = load_run_inputs(o.scenario, o.program);
+  const RunInputs in = inputs_of(o);
   RunOptions resolved = o;
   resolved.scenario = in.scenario_path;
   station::RunReport report = o.mode == "in-process" ? in_process(resolved, in.scenario, in.program, profile)
                                                      : distributed(resolved, in.program_path.value_or(""), link_path, profile);
   report.scenario = o.scenario;
   report.program = in.program_path ? *in.program_path : "(live: plan of " + in.scenario_path + ")";
+  if (o.ui.enabled && ui::operator_for(in.scenario, o.ui.operator_kind) == ui::OperatorKind::kHuman) {
+    report.program = "(live: a person at the browser, " + in.scenario_path + ")";
+  }
   report.link_profile = profile.name;
   report.policy = o.policy;
   report.mode = o.mode;

@@ -11,6 +11,9 @@
 #include "common/link_profile/link_profile.h"
 #include "common/scenario/scenario.h"
 #include "operator_station/app/report.h"
+#include "operator_station/ui/ui_run.h"
+
+#include <functional>
 
 #include <optional>
 #include <string>
@@ -30,6 +33,11 @@ struct RunOptions {
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
   std::string security_dir; ///< distributed: DDS Security credentials for all three ("" : none)
+  /// --ui: the browser display on the live session (a person operates it, or watches the
+  /// scenario's plan); in-process runs are then paced at wall-clock time.
+  ui::UiOptions ui;
+  /// Called with the display's URL once its server listens (in-process).
+  std::function<void(const std::string& url)> on_ui_ready;
 };
 
 /// What a run of a scenario reads, before anything starts.

@@ -1,9 +1,11 @@
 // teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
 //              [--mode distributed|in-process] [--seed N] [--report R.json] [--commands-out C.txt]
-//              [--log-level debug]
+//              [--log-level debug] [--security DIR] [--ui [--ui-port N] [--ui-address A] [--ui-token T]
+//              [--operator auto|human|scripted] [--input browser|spacemouse]]
 #include "common/log/log.h"
 #include "common/runtime/cli.h"
 #include "tools/run/run.h"
+#include "operator_station/ui/ui_flags.h"
 #include "tools/teleprog/command_registry.h"
 
 #include <CLI/CLI.hpp>
@@ -18,6 +20,7 @@ struct RunArgs {
   std::string report;
   std::string log_level = "info";
 };
+
 
 teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
@@ -44,8 +47,14 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--security", args->options.security_dir,
                   "Distributed: DDS Security credentials for all three processes (scripts/make-certs DIR)")
       ->check(CLI::ExistingDirectory);
-  run->callback([args] {
+  teleprog::ui::add_ui_flags(*run, args->options.ui);  // the browser display (issue 17)
+  run->callback([args, run] {
     teleprog::log::set_level(args->log_level);
+    if (args->options.ui.enabled && run->count("--max-time") == 0) args->options.max_time_s = 3600;  // a person
+    args->options.on_ui_ready = [](const std::string& url) {
+      std::printf("the station's display: open %s in a browser\n", url.c_str());
+      std::fflush(stdout);
+    };
     const auto report = teleprog::run::run_scenario(args->options);
     std::fputs(teleprog::station::summary_text(report).c_str(), stdout);
     if (!args->report.empty()) {
