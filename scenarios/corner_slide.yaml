@@ -7,9 +7,9 @@
 #
 # Model error: the wall stands 10 mm farther away in truth. The generated guarded slide into the
 # wall may overtravel only 2 x 2 mm (App. B.5), so it fails at the remote ("guard not met"); the
-# station holds the operator, requests the environment, rolls the virtual world back (the block
-# in the hand, on the table, 4 mm past the modelled wall face), moves the wall to its sensed
-# pose, re-runs the set-down (the rollback leaves the table contact a fraction of a mm open) and
+# station holds the operator, takes the sensed environment from the workcell's error report (the
+# failure's alert), rolls the virtual world back (the block in the hand, on the table, 4 mm past
+# the modelled wall face), moves the wall to its sensed pose, re-runs the set-down (the rollback leaves the table contact a fraction of a mm open) and
 # the slide, which then meets the wall; the corner slide follows.
 # The block is modelled 0.5 mm above the table (the grasp starts without a contact); in truth it
 # rests on the table.

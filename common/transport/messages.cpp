@@ -78,6 +78,8 @@ std::size_t estimate_wire_size(const Message& message) {
           for (const auto& object : m.objects) size += string_size(object.name) + kPoseSize + 8;
         } else if constexpr (std::is_same_v<T, Alert>) {
           size += 4 + string_size(m.code) + string_size(m.message) + 8 + 8 + kPoseSize + 6 * 8;
+          size += 4 + 2 * 3 * 8 + 4 + 4;  // the sensed contact, the environment flag, the list
+          for (const auto& object : m.objects) size += string_size(object.name) + kPoseSize + 8;
         } else if constexpr (std::is_same_v<T, OperatorControl>) {
           size += 4 + 8 + 8 + 4;
         } else if constexpr (std::is_same_v<T, LinkStatistics>) {

@@ -131,7 +131,21 @@ struct EnvironmentUpdate {
   std::vector<ObjectPose> objects;
 };
 
+/// What the workcell's sensors say about the tool's contact with the environment at an event: the
+/// strongest contact of the tool or the held object with a non-robot body.
+struct SensedContact {
+  bool in_contact = false;
+  std::array<double, 3> p_W{0, 0, 0};  ///< contact point in W [m]
+  std::array<double, 3> n_W{0, 0, 1};  ///< contact normal in W, environment towards the robot
+};
+
 /// An alert for the operator (remote error, link trouble, station-side warnings).
+///
+/// A remote failure's alert is the workcell's error report (seed §4.8-4.9): besides the failed
+/// command (stream_id, seq), the achieved pose and the wrench it carries the sensed contact and,
+/// with `environment` set, every object of the remote site as sensed at the failure, so that the
+/// station corrects its model and releases the operator as soon as the report arrives (one round
+/// trip per error, seed Eq. 3) instead of asking for the environment first.
 struct Alert {
   enum class Severity : std::uint8_t { kInfo = 0, kWarning = 1, kError = 2 };
   Header header;
@@ -142,6 +156,9 @@ struct Alert {
   std::uint64_t seq = 0;
   PoseValue X_WE;
   std::array<double, 6> wrench_E{};
+  SensedContact contact;          ///< at the failure (remote error reports)
+  bool environment = false;       ///< `objects` is the whole remote site at the failure
+  std::vector<ObjectPose> objects;  ///< at most kMaxObjectsPerUpdate
 };
 
 /// Operator decisions sent to the workcell.

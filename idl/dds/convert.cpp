@@ -35,6 +35,25 @@ msg::Pose to_idl(const transport::PoseValue& p) {
 }
 transport::PoseValue from_idl(const msg::Pose& p) { return {p.p_m(), p.q_wxyz()}; }
 
+std::vector<msg::ObjectPose> to_idl(const std::vector<transport::ObjectPose>& objects) {
+  std::vector<msg::ObjectPose> out;
+  out.reserve(objects.size());
+  for (const auto& o : objects) {
+    msg::ObjectPose pose;
+    pose.name(o.name);
+    pose.X_WO(to_idl(o.X_WO));
+    pose.sensed(o.sensed);
+    out.push_back(std::move(pose));
+  }
+  return out;
+}
+std::vector<transport::ObjectPose> from_idl(const std::vector<msg::ObjectPose>& objects) {
+  std::vector<transport::ObjectPose> out;
+  out.reserve(objects.size());
+  for (const auto& o : objects) out.push_back({o.name(), from_idl(o.X_WO()), o.sensed()});
+  return out;
+}
+
 // The prefix of a command's fields in errors (built only on failure).
 std::string command_field(std::size_t i) {
   return "CommandStream.commands[" + std::to_string(i) + "].";
@@ -169,13 +188,7 @@ msg::EnvironmentUpdate to_idl(const transport::EnvironmentUpdate& m) {
   out.header(to_idl(m.header));
   out.reason(m.reason);
   out.related_seq(m.related_seq);
-  for (const auto& o : m.objects) {
-    msg::ObjectPose pose;
-    pose.name(o.name);
-    pose.X_WO(to_idl(o.X_WO));
-    pose.sensed(o.sensed);
-    out.objects().push_back(pose);
-  }
+  out.objects(to_idl(m.objects));
   return out;
 }
 
@@ -185,11 +198,12 @@ transport::EnvironmentUpdate from_idl(const msg::EnvironmentUpdate& m) {
   out.header = from_idl(m.header());
   out.reason = m.reason();
   out.related_seq = m.related_seq();
-  for (const auto& o : m.objects()) out.objects.push_back({o.name(), from_idl(o.X_WO()), o.sensed()});
+  out.objects = from_idl(m.objects());
   return out;
 }
 
 msg::Alert to_idl(const transport::Alert& m) {
+  check_bound(m.objects.size(), kMaxObjects, "Alert.objects");
   msg::Alert out;
   out.header(to_idl(m.header));
   out.severity(static_cast<uint8_t>(m.severity));
@@ -199,10 +213,16 @@ msg::Alert to_idl(const transport::Alert& m) {
   out.seq(m.seq);
   out.X_WE(to_idl(m.X_WE));
   out.wrench_E(m.wrench_E);
+  out.in_contact(m.contact.in_contact);
+  out.contact_p_W(m.contact.p_W);
+  out.contact_n_W(m.contact.n_W);
+  out.environment(m.environment);
+  out.objects(to_idl(m.objects));
   return out;
 }
 
 transport::Alert from_idl(const msg::Alert& m) {
+  check_bound(m.objects().size(), kMaxObjects, "Alert.objects");
   transport::Alert out;
   out.header = from_idl(m.header());
   out.severity = checked_enum<transport::Alert::Severity>(m.severity(), 2, "Alert.severity");
@@ -212,6 +232,9 @@ transport::Alert from_idl(const msg::Alert& m) {
   out.seq = m.seq();
   out.X_WE = from_idl(m.X_WE());
   out.wrench_E = m.wrench_E();
+  out.contact = {m.in_contact(), m.contact_p_W(), m.contact_n_W()};
+  out.environment = m.environment();
+  out.objects = from_idl(m.objects());
   return out;
 }
 

@@ -92,6 +92,8 @@ std::unique_ptr<Station> scripted_station(const scenario::Scenario& s, const Sta
   config.site.gripper_opening_m = model.gripper_opening_m;
   config.supervisor = o.supervisor;
   config.environment_timeout_s = o.environment_timeout_s;
+  config.report_timeout_s = o.report_timeout_s;
+  config.max_recoveries = o.max_recoveries;
   world::Scene with_tool = model.scene;
   with_tool.objects.push_back(session::tool_object(model.gripper_opening_m, model.X_WE0));
   scripted::check_plan(plan, with_tool);
@@ -109,6 +111,7 @@ StationOptions options_for(const std::string& policy, const std::optional<link::
     const double round_trip_s = link->uplink.delay_s + link->downlink.delay_s;
     o.supervisor.retransmit_timeout_s = supervisor::retransmit_timeout_for(round_trip_s);
     o.environment_timeout_s = o.supervisor.retransmit_timeout_s;
+    if (link->downlink.bandwidth_bps > 0) o.report_timeout_s += 8.0 * kErrorReportBytes / link->downlink.bandwidth_bps;
   }
   o.supervisor.wire_size = std::move(wire_size);
   return o;

@@ -28,16 +28,26 @@ struct Scenario;
 
 namespace teleprog::station {
 
+/// A generous size of a workcell error report on the link (a score of objects) [bytes].
+inline constexpr double kErrorReportBytes = 2048;
+
 struct StationOptions {
   supervisor::SupervisorConfig supervisor;
   /// Resend the environment request after this long without an answer [s] (live sessions).
   double environment_timeout_s = 10.0;
+  /// Wait this long for the workcell's error report before requesting the environment [s]
+  /// (live sessions; session::SessionConfig::report_timeout_s).
+  double report_timeout_s = 2.0;
+  /// Remote errors a live session recovers before it gives up.
+  int max_recoveries = session::SessionConfig{}.max_recoveries;
   /// The operator's pace for a written program [m/s] (ProgramSessionConfig).
   double operator_speed_m_per_s = 0.05;
 };
 
 /// The options for a run with `policy` ("teleprogramming" or "move-and-wait") over `link` (none:
-/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count).
+/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count). Over a
+/// link with a bandwidth limit the wait for an error report adds the time a report of
+/// kErrorReportBytes takes to serialise on the downlink.
 /// @throws std::invalid_argument naming an unknown policy.
 StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
                            std::function<std::size_t(const transport::Message&)> wire_size);

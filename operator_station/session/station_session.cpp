@@ -40,6 +40,10 @@ void check_config(const SessionConfig& c) {
     throw std::invalid_argument("SessionConfig.environment_timeout_s: must be finite and > 0, got " +
                                 std::to_string(c.environment_timeout_s));
   }
+  if (!(c.report_timeout_s >= 0) || !std::isfinite(c.report_timeout_s)) {
+    throw std::invalid_argument("SessionConfig.report_timeout_s: must be finite and >= 0, got " +
+                                std::to_string(c.report_timeout_s));
+  }
 }
 
 transport::Alert station_alert(transport::Alert::Severity severity, const std::string& code, const std::string& message,
@@ -117,11 +121,26 @@ void StationSession::receive(const transport::Message& message, double now_s) {
     const bool current = u->reason == "request" && phase_ == Phase::kAwaitingEnvironment && error_ &&
                          u->related_seq == error_->seq;
     updates_.receive(*u, current, site_);
-    if (current) env_request_s_ = -1;  // answered
+    if (current) env_deadline_s_ = -1;  // answered
     return;
   }
-  if (const auto* a = std::get_if<transport::Alert>(&message)) received_alerts_.push_back(*a);
+  if (const auto* a = std::get_if<transport::Alert>(&message)) {
+    received_alerts_.push_back(*a);
+    reports_.receive(*a);
+    take_error_report();
+  }
   supervisor_.on_message(message, now_s);
+}
+
+void StationSession::take_error_report() {
+  if (phase_ != Phase::kAwaitingEnvironment || !error_ || env_deadline_s_ < 0) return;
+  if (auto report = reports_.take(error_->seq)) {
+    // The environment at the failure, after which the remote holds still: current for every
+    // object, as an answer to a request would be.
+    updates_.receive(*report, true, site_);
+    env_deadline_s_ = -1;
+    log::debug("error report of seq {}: {} object(s) sensed", error_->seq, report->objects.size());
+  }
 }
 
 transport::OperatorControl StationSession::environment_request(double now_s) const {
@@ -145,11 +164,12 @@ const SessionOutput& StationSession::poll(double now_s) {
     if (auto e = supervisor_.take_error()) begin_recovery(*e, now_s);
   }
   if (!failure_ && phase_ == Phase::kAwaitingEnvironment) {
-    if (env_request_s_ < 0) {
+    if (env_deadline_s_ < 0) {
       finish_recovery(now_s);
-    } else if (now_s - env_request_s_ > config_.environment_timeout_s) {
+    } else if (now_s > env_deadline_s_) {
+      log::info("no error report for seq {}: requesting the environment", error_->seq);
       out.emplace_back(environment_request(now_s));
-      env_request_s_ = now_s;
+      env_deadline_s_ = now_s + config_.environment_timeout_s;
     }
   }
   if (cycle_due(now_s)) {
@@ -329,11 +349,17 @@ void StationSession::begin_recovery(const supervisor::RemoteError& e, double now
     out.emplace_back(supervisor_.abort(now_s));
     return;
   }
-  log::info("remote error at seq {} ({}): {}; holding the operator, requesting the environment", e.seq, e.op, e.reason);
+  log::info("remote error at seq {} ({}): {}; holding the operator", e.seq, e.op, e.reason);
   phase_ = Phase::kAwaitingEnvironment;
-  // The rollback needs the workcell's sensed environment (a failed guard senses nothing).
-  out.emplace_back(environment_request(now_s));
-  env_request_s_ = now_s;
+  // The rollback needs the workcell's sensed environment (a failed guard senses nothing): its
+  // error report, else the answer to a request.
+  env_deadline_s_ = now_s + config_.report_timeout_s;
+  take_error_report();
+  if (env_deadline_s_ >= 0 && e.inferred) {
+    // Inferred from a WorkcellState: the failed status was lost, and most likely its report too.
+    out.emplace_back(environment_request(now_s));
+    env_deadline_s_ = now_s + config_.environment_timeout_s;
+  }
 }
 
 void StationSession::roll_back_to(int step_id) {
@@ -347,7 +373,7 @@ void StationSession::roll_back_to(int step_id) {
   // in the grasp (a guarded edge pressed 4 mm past the model turns a block by ~0.01 rad), and the
   // next pivot's landing is predicted from the object's tilt, not the flange's.
   Pose X_WE = to_pose(error_->X_WE);
-  const auto& sensed = updates_.sensed_at_request();
+  const auto& sensed = updates_.sensed_current();
   if (const auto o = sensed.find(grip.object); !grip.object.empty() && o != sensed.end()) {
     X_WE = o->second * grip.X_EO.inverse();
   }
@@ -376,6 +402,7 @@ void StationSession::finish_recovery(double now_s) {
   phase_ = Phase::kRunning;
   task_done_s_ = -1;
   t_loop_s_ = std::max(now_s, last_sample_s_);
+  reports_.forget_through(error_->seq);
   error_.reset();
 }
 

@@ -6,6 +6,16 @@
 // sensed environment, rolls the virtual world back to the remote's state and lets the operator
 // restart the failed task step.
 //
+// Recovery in one round trip (seed §4.9, Eq. 3). The workcell's error report (the failure's Alert,
+// error_reports.h) carries the sensed contact and every object's pose at the failure: once both
+// the failed status (or the failure inferred from a WorkcellState) and the report are in, the
+// session rolls back, updates the model and releases the operator in the same call. When the
+// report does not come (lost on the link) the session asks for the environment
+// (OperatorControl kRequestEnvironment, answered by an EnvironmentUpdate "request"): at once for a
+// failure inferred from a WorkcellState (its alert was most likely lost with the status), after
+// report_timeout_s otherwise, and again every environment_timeout_s until the report or an
+// answer arrives.
+//
 // Whoever the operator is — a scenario's scripted plan, a person at the browser, a test — she is a
 // client of this one API: every cycle she reads output() and gives one SessionInput; the transport
 // side is receive() for every downlink message and poll() for what to send.
@@ -31,6 +41,7 @@
 
 #include "common/robot/robot_model.h"
 #include "operator_station/session/command_changes.h"
+#include "operator_station/session/error_reports.h"
 #include "operator_station/session/model_updates.h"
 #include "operator_station/session/rollback_points.h"
 #include "operator_station/session/session_io.h"
@@ -70,6 +81,10 @@ struct SessionConfig {
   supervisor::SupervisorConfig supervisor;
   int max_recoveries = 3;                  ///< remote errors recovered before giving up (abort)
   double environment_timeout_s = 10.0;     ///< resend the environment request after this long [s]
+  /// Wait this long after the failed status for the workcell's error report before requesting
+  /// the environment [s] (the report leaves with the status; it trails it by its own
+  /// serialisation on a slow link).
+  double report_timeout_s = 2.0;
 };
 
 class StationSession {
@@ -121,6 +136,9 @@ class StationSession {
   void submit(cmdgen::GeneratedStream stream, double now_s);
   void begin_recovery(const supervisor::RemoteError& error, double now_s);
   void finish_recovery(double now_s);
+  /// Applies the error report of the error being recovered, when it is there (the recovery can
+  /// then finish).
+  void take_error_report();
   void roll_back_to(int step_id);
   transport::OperatorControl environment_request(double now_s) const;
   void refresh();
@@ -144,7 +162,8 @@ class StationSession {
   int last_step_id_ = 0;
   RollbackPoints rollback_;
   std::optional<supervisor::RemoteError> error_;  // the error being recovered
-  double env_request_s_ = -1;                     // the unanswered request's time (-1: answered)
+  ErrorReports reports_;                          // the workcell's error reports not yet used
+  double env_deadline_s_ = -1;                    // when to (re)request the environment (-1: answered)
   int recoveries_ = 0;
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed or dropped
   std::optional<std::string> failure_;

@@ -234,6 +234,7 @@ void Supervisor::infer_failure(const transport::WorkcellState& state, double now
   c->achieved_pose = failed.achieved_pose;
   ++stats_.statuses_inferred;
   on_failure(failed, now_s);
+  if (pending_error_) pending_error_->inferred = true;
 }
 
 void Supervisor::on_message(const transport::Message& message, double now_s) {

@@ -62,6 +62,7 @@ struct RemoteError {
   std::array<double, 6> wrench_E{};      ///< measured wrench at the failure
   std::vector<std::uint64_t> dropped;    ///< seqs that will not run
   double detected_s = 0;                 ///< mission time the station learned of it
+  bool inferred = false;                 ///< learned from a WorkcellState (status and alert lost)
 };
 
 struct SupervisorConfig {

@@ -1,5 +1,7 @@
 #include "remote_workcell/app/workcell_runner.h"
 
+#include "remote_workcell/app/error_report.h"
+
 #include "common/lang/printer.h"
 #include "common/lang/wire.h"
 #include "common/log/log.h"
@@ -19,24 +21,7 @@ using transport::Message;
 
 namespace {
 
-transport::PoseValue pose_value(const geometry::Pose& X) {
-  transport::PoseValue v;
-  const Eigen::Quaterniond q(X.linear());
-  v.p_m = {X.translation().x(), X.translation().y(), X.translation().z()};
-  v.q_wxyz = {q.w(), q.x(), q.y(), q.z()};
-  return v;
-}
-
 std::array<double, 6> to_array(const geometry::Vector6& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
-
-bool is_robot_body(const std::string& name) {
-  return name == "palm" || name == "finger_left" || name == "finger_right" || name == "pedestal" ||
-         name.rfind("link", 0) == 0;
-}
-
-bool is_tool_body(const std::string& name) {
-  return name == "palm" || name == "finger_left" || name == "finger_right";
-}
 
 control::ControllerParams controller_params(const scenario::WorkcellParams& w, const sim::SimOptions& o) {
   control::ControllerParams p;
@@ -120,18 +105,11 @@ interpreter::Observation WorkcellRunner::observe() const {
   const geometry::Vector6 F_S = sim_->wrench_S();
   const geometry::Vector3 f_E = X_ES.linear() * F_S.head<3>();
   obs.wrench_E << f_E, X_ES.linear() * F_S.tail<3>() + X_ES.translation().cross(f_E);
-  const std::string held = sim_->gripper().grasped;
-  double strongest = -1;
-  for (const auto& c : sim_->contacts()) {
-    const bool a_tool = is_tool_body(c.a) || (!held.empty() && c.a == held);
-    const bool b_tool = is_tool_body(c.b) || (!held.empty() && c.b == held);
-    if (a_tool == b_tool) continue;
-    if (is_robot_body(a_tool ? c.b : c.a)) continue;
-    if (c.normal_force_N <= strongest) continue;
-    strongest = c.normal_force_N;
+  const transport::SensedContact contact = sensed_contact(*sim_);
+  if (contact.in_contact) {
     obs.in_contact = true;
-    obs.contact_p_W = c.p_W;
-    obs.contact_n_W = a_tool ? c.n_W : geometry::Vector3(-c.n_W);  // environment -> robot
+    obs.contact_p_W = geometry::Vector3(contact.p_W[0], contact.p_W[1], contact.p_W[2]);
+    obs.contact_n_W = geometry::Vector3(contact.n_W[0], contact.n_W[1], contact.n_W[2]);
   }
   return obs;
 }
@@ -174,6 +152,8 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
   }
   for (auto alert : out.alerts) {
     alert.header = {options_.source, alert_seq_++, time_s()};
+    // Every interpreter alert is a failure: it goes out as the error report.
+    complete_error_report(alert, sensed_contact(*sim_), sensed_objects(*sim_));
     messages.emplace_back(std::move(alert));
   }
 }
@@ -244,22 +224,11 @@ transport::EnvironmentUpdate WorkcellRunner::environment_update(const std::strin
   update.header = {options_.source, 0, time_s()};
   update.reason = reason;
   update.related_seq = seq;
-  std::vector<std::string> touched;
   if (touched_only) {
-    const std::string held = sim_->gripper().grasped;
-    for (const auto& c : sim_->contacts()) {
-      for (const auto& [mine, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
-        if ((is_tool_body(mine) || (!held.empty() && mine == held)) && !is_robot_body(other)) {
-          touched.push_back(other);
-        }
-      }
-    }
-  }
-  for (const auto& o : sim_->objects()) {
-    const bool wanted = !touched_only || std::find(touched.begin(), touched.end(), o.name) != touched.end();
-    if (wanted && update.objects.size() < transport::kMaxObjectsPerUpdate) {
-      update.objects.push_back({o.name, pose_value(o.X_WO), true});
-    }
+    const std::vector<std::string> touched = touched_objects(*sim_);
+    update.objects = sensed_objects(*sim_, &touched);
+  } else {
+    update.objects = sensed_objects(*sim_);
   }
   return update;
 }

@@ -96,12 +96,13 @@ std::string to_idl_error(const transport::CommandStream& s) { return error_of([&
 std::string from_idl_error(const msg::CommandStream& s) { return error_of([&] { from_idl(s); }); }
 
 // Through the generated CDR serialiser and back, as a DDS reader gets it.
-msg::CommandStream through_cdr(const msg::CommandStream& m) {
-  msg::CommandStreamPubSubType support;
-  msg::CommandStream copy = m;
+template <typename Support = msg::CommandStreamPubSubType, typename T>
+T through_cdr(const T& m) {
+  Support support;
+  T copy = m;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(support.getSerializedSizeProvider(&copy)());
   EXPECT_TRUE(support.serialize(&copy, &payload));
-  msg::CommandStream back;
+  T back;
   EXPECT_TRUE(support.deserialize(&payload, &back));
   return back;
 }
@@ -314,6 +315,37 @@ TEST(Convert, EveryOtherMessageRoundTrips) {
   EXPECT_EQ(from_idl(to_idl(ls)).dropped_queue, 5u);
 }
 
+transport::Alert error_report_with(std::size_t objects) {
+  transport::Alert a;
+  a.header = {"workcell", 3, 12.5};
+  a.code = "guard_not_met";
+  a.stream_id = 4;
+  a.seq = 27;
+  a.X_WE = {{0.7, -0.15, 0.2}, {0, 1, 0, 0}};
+  a.contact = {true, {0.71, -0.15, 0.095}, {-1, 0, 0}};
+  a.environment = true;
+  for (std::size_t i = 0; i < objects; ++i) {
+    a.objects.push_back({"object" + std::to_string(i), {{0.1 * i, 0.2, 0.3}, {0, 0, 0, 1}}, true});
+  }
+  return a;
+}
+
+TEST(Convert, AnErrorReportKeepsItsContactAndEveryObjectThroughCdr) {
+  const transport::Alert a = error_report_with(3);
+  const transport::Alert back = from_idl(through_cdr<msg::AlertPubSubType>(to_idl(a)));
+  EXPECT_EQ(back.seq, 27u);
+  EXPECT_TRUE(back.contact.in_contact);
+  EXPECT_EQ(back.contact.p_W, a.contact.p_W);
+  EXPECT_EQ(back.contact.n_W, a.contact.n_W);
+  EXPECT_TRUE(back.environment);
+  ASSERT_EQ(back.objects.size(), 3u);
+  EXPECT_EQ(back.objects[2].name, "object2");
+  EXPECT_EQ(back.objects[2].X_WO.p_m, a.objects[2].X_WO.p_m);
+  EXPECT_EQ(back.objects[2].X_WO.q_wxyz, a.objects[2].X_WO.q_wxyz);
+  EXPECT_EQ(error_of([] { to_idl(error_report_with(transport::kMaxObjectsPerUpdate + 1)); }),
+            "Alert.objects: 65 elements exceed the IDL bound of 64");
+}
+
 TEST(Convert, OversizedSequencesAndUnknownEnumsAreRejectedNamingTheField) {
   auto big = to_idl(every_construct_stream());
   big.commands().resize(transport::kMaxCommandsPerMessage + 1);
@@ -362,6 +394,14 @@ TEST(LinkFrameSize, EqualsTheCdrSizeForEveryOtherTopic) {
   EXPECT_GE(transport::estimate_wire_size(update), serialized_size(update));
   const transport::Message control{transport::OperatorControl{}};
   EXPECT_EQ(link_frame_size(control), serialized_size(control));
+  // The error report grows by its objects, on the link as on DDS, and the estimate bounds it.
+  const transport::Message bare{error_report_with(0)};
+  const transport::Message report{error_report_with(3)};
+  EXPECT_EQ(link_frame_size(report), serialized_size(report));
+  EXPECT_GT(link_frame_size(report), link_frame_size(bare) + 3 * 7 * 8);
+  EXPECT_GE(transport::estimate_wire_size(report), serialized_size(report));
+  const auto delivered = transport::from_link_frame(transport::to_link_frame(report));
+  EXPECT_EQ(std::get<transport::Alert>(delivered).objects.size(), 3u);
 }
 
 TEST(LinkFrameSize, AStreamBeyondTheCodecsBoundsIsRefusedNamingTheField) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
 namespace teleprog::session {
@@ -182,30 +183,105 @@ TEST(StationSession, ASensedPoseIsAppliedOnlyOnceTheToolTouchesNothing) {
   EXPECT_NEAR(table_z(b.session), z_model - 0.002, 1e-12);
 }
 
-TEST(StationSession, ARemoteErrorHoldsTheOperatorAsksForTheEnvironmentAndRollsBackToTheRemotesPose) {
-  Bench b(kTableSlide);
-  b.approach(/*step_id=*/1);
-  const auto [stream_id, seq] = b.guarded_move();
-  ASSERT_NE(seq, 0u);
-  // The remote's guarded approach stopped 10 mm above the modelled table: the table is lower.
-  Pose X_WE_remote = b.session.output().seen.X_WE;
-  X_WE_remote.translation().z() -= 0.004;
-  b.session.receive(failed_status(stream_id, seq, X_WE_remote), b.now_s);
-  const SessionOutput& held = b.session.poll(b.now_s);
-  ASSERT_TRUE(held.remote_error.has_value());
-  EXPECT_EQ(held.remote_error->seq, seq);
+/// The workcell's error report of a failed command: the failure's alert with the sensed table.
+transport::Alert error_report(std::uint64_t stream_id, std::uint64_t seq, const Pose& X_WE, double table_dz_m) {
+  transport::Alert a;
+  a.header = {"workcell", 1, 0.0};
+  a.severity = transport::Alert::Severity::kError;
+  a.code = "guard_not_met";
+  a.stream_id = stream_id;
+  a.seq = seq;
+  a.X_WE = failed_status(stream_id, seq, X_WE).achieved_pose;
+  a.environment = true;
+  a.objects = table_sensed(table_dz_m, "error", seq).objects;
+  return a;
+}
+
+/// A session whose guarded approach into the table failed at the remote 4 mm below where the
+/// model put the contact (the table is lower), before the station has heard of it.
+struct FailedApproach {
+  FailedApproach() : b(kTableSlide) {
+    b.approach(/*step_id=*/1);
+    std::tie(stream_id, seq) = b.guarded_move();
+    X_WE_remote = b.session.output().seen.X_WE;
+    X_WE_remote.translation().z() -= 0.004;
+  }
+  /// The recovery is complete: the operator restarts step 1 from the remote's pose, the table
+  /// where it was sensed (dz below the model).
+  void expect_recovered(const SessionOutput& out, double table_dz_m) const {
+    EXPECT_EQ(out.phase, Phase::kRunning);
+    EXPECT_EQ(out.recoveries, 1);
+    ASSERT_TRUE(out.restart_step.has_value());
+    EXPECT_EQ(*out.restart_step, 1);
+    EXPECT_TRUE(has_control(out.uplink, transport::OperatorControl::Kind::kResume));
+    EXPECT_NEAR(table_z(b.session), 0.045 + table_dz_m, 1e-12);
+    EXPECT_LT((out.seen.X_WE.translation() - X_WE_remote.translation()).norm(), 1e-9);
+  }
+  Bench b;
+  std::uint64_t stream_id = 0, seq = 0;
+  Pose X_WE_remote;
+};
+
+TEST(StationSession, ARemoteErrorWithItsErrorReportRollsBackAndReleasesTheOperatorInTheSamePoll) {
+  FailedApproach f;
+  ASSERT_NE(f.seq, 0u);
+  f.b.session.receive(failed_status(f.stream_id, f.seq, f.X_WE_remote), f.b.now_s);
+  f.b.session.receive(error_report(f.stream_id, f.seq, f.X_WE_remote, -0.010), f.b.now_s);
+  const SessionOutput& out = f.b.session.poll(f.b.now_s);
+  ASSERT_TRUE(out.remote_error.has_value());
+  EXPECT_EQ(out.remote_error->seq, f.seq);
+  EXPECT_FALSE(has_control(out.uplink, transport::OperatorControl::Kind::kRequestEnvironment))
+      << "the report carries the environment: no second round trip";
+  f.expect_recovered(out, -0.010);
+}
+
+TEST(StationSession, AnErrorReportThatArrivesBeforeTheFailedStatusIsKeptForIt) {
+  FailedApproach f;
+  f.b.session.receive(error_report(f.stream_id, f.seq, f.X_WE_remote, -0.010), f.b.now_s);
+  EXPECT_EQ(f.b.session.poll(f.b.now_s).phase, Phase::kRunning) << "no error before its status";
+  f.b.session.receive(failed_status(f.stream_id, f.seq, f.X_WE_remote), f.b.now_s + 0.01);
+  f.expect_recovered(f.b.session.poll(f.b.now_s + 0.01), -0.010);
+}
+
+TEST(StationSession, AFailedStatusWaitsForItsErrorReportAndTheReportReleasesTheOperator) {
+  FailedApproach f;
+  f.b.session.receive(failed_status(f.stream_id, f.seq, f.X_WE_remote), f.b.now_s);
+  const SessionOutput& held = f.b.session.poll(f.b.now_s);
   EXPECT_EQ(held.phase, Phase::kAwaitingEnvironment);
-  EXPECT_TRUE(has_control(held.uplink, transport::OperatorControl::Kind::kRequestEnvironment));
-  EXPECT_FALSE(b.session.cycle_due(b.now_s + 1.0)) << "the operator is held";
-  b.session.receive(table_sensed(-0.010, "request", seq), b.now_s + 2.56);
-  const SessionOutput& resumed = b.session.poll(b.now_s + 2.56);
-  EXPECT_EQ(resumed.phase, Phase::kRunning);
-  EXPECT_EQ(resumed.recoveries, 1);
-  ASSERT_TRUE(resumed.restart_step.has_value());
-  EXPECT_EQ(*resumed.restart_step, 1);
-  EXPECT_TRUE(has_control(resumed.uplink, transport::OperatorControl::Kind::kResume));
-  EXPECT_NEAR(table_z(b.session), 0.045 - 0.010, 1e-12);
-  EXPECT_LT((resumed.seen.X_WE.translation() - X_WE_remote.translation()).norm(), 1e-9);
+  EXPECT_FALSE(has_control(held.uplink, transport::OperatorControl::Kind::kRequestEnvironment));
+  EXPECT_FALSE(f.b.session.cycle_due(f.b.now_s + 1.0)) << "the operator is held";
+  const double later_s = f.b.now_s + 0.5 * SessionConfig{}.report_timeout_s;  // the report trails its status
+  EXPECT_FALSE(has_control(f.b.session.poll(later_s).uplink, transport::OperatorControl::Kind::kRequestEnvironment));
+  f.b.session.receive(error_report(f.stream_id, f.seq, f.X_WE_remote, -0.010), later_s);
+  f.expect_recovered(f.b.session.poll(later_s), -0.010);
+}
+
+TEST(StationSession, WithoutItsErrorReportTheSessionAsksForTheEnvironmentAndRecoversOnTheAnswer) {
+  FailedApproach f;
+  f.b.session.receive(failed_status(f.stream_id, f.seq, f.X_WE_remote), f.b.now_s);
+  f.b.session.poll(f.b.now_s);
+  const double timeout_s = f.b.now_s + SessionConfig{}.report_timeout_s + 0.001;  // the report was lost
+  const SessionOutput& asked = f.b.session.poll(timeout_s);
+  EXPECT_EQ(asked.phase, Phase::kAwaitingEnvironment);
+  EXPECT_TRUE(has_control(asked.uplink, transport::OperatorControl::Kind::kRequestEnvironment));
+  f.b.session.receive(table_sensed(-0.010, "request", f.seq), timeout_s + 2.56);
+  f.expect_recovered(f.b.session.poll(timeout_s + 2.56), -0.010);
+}
+
+TEST(StationSession, AFailureInferredFromTheWorkcellStateAsksForTheEnvironmentAtOnce) {
+  FailedApproach f;
+  transport::WorkcellState state;  // status and report lost: the workcell is in error after seq - 1
+  state.header = {"workcell", 1, 0.0};
+  state.controller = transport::WorkcellState::Controller::kError;
+  state.last_done_seq = f.seq - 1;
+  state.X_WE = failed_status(f.stream_id, f.seq, f.X_WE_remote).achieved_pose;
+  f.b.session.receive(state, f.b.now_s);
+  const SessionOutput& asked = f.b.session.poll(f.b.now_s);
+  ASSERT_TRUE(asked.remote_error.has_value());
+  EXPECT_TRUE(asked.remote_error->inferred);
+  EXPECT_TRUE(has_control(asked.uplink, transport::OperatorControl::Kind::kRequestEnvironment));
+  f.b.session.receive(table_sensed(-0.010, "request", f.seq), f.b.now_s + 2.56);
+  f.expect_recovered(f.b.session.poll(f.b.now_s + 2.56), -0.010);
 }
 
 TEST(StationSession, ARollbackThatLeavesAContactStepWithoutItsContactRestartsFromItsFallback) {
@@ -225,7 +301,7 @@ TEST(StationSession, ARollbackThatLeavesAContactStepWithoutItsContactRestartsFro
   X_WE_remote.translation().z() += 0.003;  // stopped 3 mm above the model: no contact there
   b.session.receive(failed_status(stream_id, seq, X_WE_remote), b.now_s);
   b.session.poll(b.now_s);
-  b.session.receive(table_sensed(0.0, "request", seq), b.now_s + 1);
+  b.session.receive(error_report(stream_id, seq, X_WE_remote, 0.0), b.now_s + 1);
   const SessionOutput& out = b.session.poll(b.now_s + 1);
   ASSERT_TRUE(out.restart_step.has_value());
   EXPECT_EQ(*out.restart_step, 0) << "a slide cannot restart without its contact: back to the approach";

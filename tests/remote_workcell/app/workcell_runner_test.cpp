@@ -114,6 +114,38 @@ TEST(WorkcellRunner, AGuardedMoveThatMissesFailsDiscardsTheRestAndAlerts) {
   EXPECT_TRUE(alerted);
 }
 
+TEST(WorkcellRunner, AFailuresAlertIsTheErrorReportWithTheSensedContactAndEveryObject) {
+  // The table is 8 mm lower than modelled and a block the model lacks stands on it, under the
+  // gripper and wider than its open fingers: a free-space move down meets the block's top, an
+  // unexpected force (safety stop).
+  WorkcellRunner runner(table_scenario("runner_report",
+                                       "truth:\n  offsets:\n    - {object: table, dxyz_m: [0, 0, -0.008]}\n"
+                                       "  extra_objects:\n    - name: block\n"
+                                       "      shape: {type: box, size_m: [0.12, 0.12, 0.06]}\n"
+                                       "      pose: {xyz_m: [0.65, -0.15, 0.092]}\n      fixed: true\n"),
+                        puma());
+  const auto out = run_program(runner, "Move (<0, 0, -0.1>, 0)\n");
+  const transport::Alert* report = nullptr;
+  const transport::CommandStatus* failed = nullptr;
+  for (const auto& m : out) {
+    if (const auto* a = std::get_if<transport::Alert>(&m)) report = a;
+    if (const auto* st = std::get_if<transport::CommandStatus>(&m); st && st->state == State::kFailed) failed = st;
+  }
+  ASSERT_NE(failed, nullptr);
+  ASSERT_NE(report, nullptr);
+  EXPECT_EQ(report->seq, failed->seq);
+  EXPECT_TRUE(report->environment);
+  ASSERT_EQ(report->objects.size(), 2u) << "every object of the remote site, not only the one touched";
+  EXPECT_EQ(report->objects[0].name, "table");
+  EXPECT_NEAR(report->objects[0].X_WO.p_m[2], 0.045 - 0.008, 1e-6);
+  EXPECT_EQ(report->objects[1].name, "block");
+  EXPECT_NEAR(report->objects[1].X_WO.p_m[2], 0.092, 1e-6);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(report->X_WE.p_m[i], failed->achieved_pose.p_m[i]);
+  EXPECT_TRUE(report->contact.in_contact);
+  EXPECT_NEAR(report->contact.p_W[2], 0.122, 0.002) << "on the block's top";
+  EXPECT_GT(report->contact.n_W[2], 0.9) << "from the block up towards the tool";
+}
+
 TEST(WorkcellRunner, InvalidAndMalformedCommandsAreRejectedAndTheRobotDoesNotMove) {
   WorkcellRunner runner(table_scenario("runner_reject"), puma());
   runner.step(0.2);
