@@ -1,4 +1,4 @@
-foreach(dir sim control interpreter safety app)
+foreach(dir sim control interpreter safety faults app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

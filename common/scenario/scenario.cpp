@@ -7,6 +7,7 @@
 #include "common/geometry/mesh_file.h"
 #include "common/geometry/rpy.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -272,8 +273,39 @@ Truth parse_truth(const config::Node& node, const std::string& base_dir) {
   return truth;
 }
 
+const char* fault_kind_name(FaultKind kind) {
+  return kind == FaultKind::kGuardNotMet ? "guard_not_met" : "unexpected_contact";
+}
+
+FaultParams parse_faults(const config::Node& node) {
+  node.check_keys({"probability", "seed", "kinds"});
+  FaultParams f;
+  f.probability = config::optional_probability(node, "probability", f.probability);
+  if (f.probability >= 1.0) node["probability"].fail("must be < 1 (every motion would fail)");
+  f.seed = node.optional<std::uint64_t>("seed", f.seed);
+  if (node.has("kinds")) {
+    const config::Node list = node["kinds"];
+    if (!list.is_sequence() || list.size() == 0) list.fail("expected a non-empty list of guard_not_met, unexpected_contact");
+    f.kinds.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string name = list.at(i).as<std::string>();
+      FaultKind kind = FaultKind::kGuardNotMet;
+      if (name == "guard_not_met") {
+        kind = FaultKind::kGuardNotMet;
+      } else if (name == "unexpected_contact") {
+        kind = FaultKind::kUnexpectedContact;
+      } else {
+        list.at(i).fail("unknown fault kind '" + name + "' (expected guard_not_met or unexpected_contact)");
+      }
+      if (std::find(f.kinds.begin(), f.kinds.end(), kind) != f.kinds.end()) list.at(i).fail("'" + name + "' is listed twice");
+      f.kinds.push_back(kind);
+    }
+  }
+  return f;
+}
+
 WorkcellParams parse_workcell(const config::Node& node) {
-  node.check_keys({"forces_N", "safety", "wrist", "sensor", "gripper", "rates_hz", "motion"});
+  node.check_keys({"forces_N", "safety", "wrist", "sensor", "gripper", "rates_hz", "motion", "faults"});
   WorkcellParams p;
   if (node.has("forces_N")) {
     const config::Node f = node["forces_N"];
@@ -362,6 +394,7 @@ WorkcellParams parse_workcell(const config::Node& node) {
     x.max_guard_m = positive(m, "max_guard_m", x.max_guard_m);
     x.max_guard_rad = positive(m, "max_guard_rad", x.max_guard_rad);
   }
+  if (node.has("faults")) p.faults = parse_faults(node["faults"]);
   return p;
 }
 

@@ -19,7 +19,7 @@
 //       extra_objects: [ ...same schema as scene objects... ]
 //       absent: [name, ...]
 //     workcell: {forces_N: {...}, safety: {...}, wrist: {...}, sensor: {...}, gripper: {...},
-//                rates_hz: {...}, tolerances: {...}}
+//                rates_hz: {...}, motion: {...}, faults: {...}}
 //     task: ...   plan: ...   station: ...       # raw
 //     program: table_touch.tp                    # a written teleprogram (instead of a plan)
 
@@ -160,6 +160,25 @@ struct MotionDefaults {
   double max_guard_rad = 0.1;
 };
 
+/// Kinds of injected errors (FaultParams).
+enum class FaultKind : std::uint8_t {
+  kGuardNotMet,        ///< the motion runs to its end, then fails as a guard that never fired
+  kUnexpectedContact,  ///< the motion stops part way, as on an obstacle (a safety hold)
+};
+/// "guard_not_met" or "unexpected_contact".
+const char* fault_kind_name(FaultKind kind);
+
+/// Injected errors (experiments on seed §4.10 Eq. 3, docs/experiments.md): every elementary motion
+/// the workcell starts (Move, Slide, Pivot; not the primitives of an autonomous Insert) fails
+/// with `probability`, independently, as one of `kinds` drawn uniformly. Seeded: the same seed
+/// and the same motions give the same faults. The expected number of motions done between two
+/// injected errors is n = (1 - p) / p, so p = 1 / (n + 1).
+struct FaultParams {
+  double probability = 0.0;  ///< per motion, in [0, 1); 0: no injection
+  std::uint64_t seed = 1;
+  std::vector<FaultKind> kinds{FaultKind::kGuardNotMet, FaultKind::kUnexpectedContact};
+};
+
 struct WorkcellParams {
   SymbolicForces forces;
   SafetyLimits safety;
@@ -168,6 +187,7 @@ struct WorkcellParams {
   GripperParams gripper;
   Rates rates;
   MotionDefaults motion;
+  FaultParams faults;
 };
 
 /// The scenario's `robot:` section (docs/scene_schema.md), shared by both sites so the virtual
@@ -238,5 +258,8 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir);
 geometry::Pose parse_pose(const config::Node& node);  ///< {xyz_m, rpy_rad}, both optional
 Truth parse_truth(const config::Node& node, const std::string& base_dir);
 WorkcellParams parse_workcell(const config::Node& node);
+/// `workcell.faults`: {probability: p in [0, 1), seed, kinds: [guard_not_met, unexpected_contact]}.
+/// @throws config::Error at the field (p out of range, an unknown or repeated kind, no kind).
+FaultParams parse_faults(const config::Node& node);
 
 }  // namespace teleprog::scenario

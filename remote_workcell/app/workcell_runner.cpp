@@ -65,7 +65,8 @@ WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::
     : scenario_(scenario),
       model_(model),
       options_(std::move(options)),
-      interpreter_(interpreter_config(scenario, model, options_)) {
+      interpreter_(interpreter_config(scenario, model, options_)),
+      faults_(scenario.workcell.faults) {
   std::vector<sim::SimObject> objects;
   for (const auto& o : scenario_.true_objects()) objects.push_back(sim::sim_object(o));
   const sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
@@ -277,7 +278,8 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
     const auto obs = observe();
     if (running_primitive_ && !controller_->running()) {
       running_primitive_ = false;
-      const auto report = controller_->report();
+      auto report = controller_->report();
+      faults_.on_finish(report);
       const std::uint64_t seq = interpreter_.executing_seq();
       log_finish(seq, report);
       update_payload();
@@ -299,6 +301,11 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
       }
       controller_->start(*out.primitive, controller_input());
       running_primitive_ = true;  // a rejected start shows up as a finished kRejected report
+      faults_.on_start(out.primitive->kind, interpreter_.inserting());
+    } else if (running_primitive_ && controller_->running()) {
+      if (auto why = faults_.trip_due(controller_->elapsed_s(), controller_->planned_s())) {
+        controller_->trip(control::Termination::kSafetyHold, *why, controller_input());
+      }
     }
     const auto u = controller_->step(controller_input(), sim_->dt_s());
     sim_->set_joint_torques(u.tau);

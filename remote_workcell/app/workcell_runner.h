@@ -9,6 +9,7 @@
 #include "common/transport/messages.h"
 #include "common/transport/reliable.h"
 #include "remote_workcell/control/hybrid_controller.h"
+#include "remote_workcell/faults/fault_injector.h"
 #include "remote_workcell/interpreter/interpreter.h"
 
 #include <map>
@@ -81,6 +82,8 @@ class WorkcellRunner {
   void enable_trace(bool on) { trace_on_ = on; }
   std::vector<TraceRow> take_trace();
   const sim::WorkcellSim& simulation() const { return *sim_; }
+  /// The scenario's injected errors (workcell.faults): how many motions drew and failed.
+  const faults::FaultInjector& faults() const { return faults_; }
   interpreter::Observation observe() const;
 
  private:
@@ -101,6 +104,7 @@ class WorkcellRunner {
   std::unique_ptr<sim::WorkcellSim> sim_;
   std::unique_ptr<control::HybridController> controller_;
   interpreter::Interpreter interpreter_;
+  faults::FaultInjector faults_;
   transport::CommandReceiver receiver_;
   std::map<std::uint64_t, std::size_t> result_index_;  // seq -> results_
   std::map<std::uint64_t, lang::Command> commands_;     // seq -> command (for results)

@@ -311,6 +311,13 @@ void HybridController::finish(Termination t, const std::string& message, const C
   report_.servo_saturated = saturated_;
 }
 
+void HybridController::trip(Termination termination, const std::string& message, const ControllerInput& in) {
+  if (!running_) return;
+  reacting_ = true;  // as check_safety's hold: the task coordinates stay where they are
+  comply_ = false;
+  finish(termination, message, in);
+}
+
 bool HybridController::track(const Pose& X_WE_target, double dt, std::string* why) {
   const Pose X_B6 = model_.kinematics.X_WB.inverse() * X_WE_target;
   Joints q = q_cmd_;

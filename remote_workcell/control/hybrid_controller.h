@@ -188,6 +188,14 @@ class HybridController {
 
   bool running() const { return running_; }
   const Report& report() const { return report_; }
+  /// Time the running (or last) primitive has advanced along its plan [s], and the plan's length
+  /// [s] (a guarded motion's includes its overtravel).
+  double elapsed_s() const { return t_; }
+  double planned_s() const { return plan_T_; }
+  /// Stops the running primitive as a small static safety trip does (the commanded pose is held)
+  /// and reports `termination` with `message`: the fault injector's obstacle that the physics
+  /// does not have. No effect when nothing runs.
+  void trip(Termination termination, const std::string& message, const ControllerInput& in);
   /// Measured wrench of the last step in T (about T's origin), filtered.
   const Vector6& wrench_T() const { return F_T_; }
   /// The current commanded flange pose.

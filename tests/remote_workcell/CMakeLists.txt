@@ -1,3 +1,3 @@
-foreach(dir control sim interpreter app)
+foreach(dir control sim interpreter faults app)
   add_subdirectory(${dir})
 endforeach()

@@ -23,7 +23,9 @@ namespace {
 
 station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
                               const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::link_frame_size));
+  station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
+  if (o.max_recoveries) options.max_recoveries = *o.max_recoveries;
+  auto station = station::make_station(scenario, program, options);
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
@@ -114,7 +116,11 @@ station::RunReport run_scenario(const RunOptions& o) {
   supervisor::policy_from_name(o.policy);  // validates the name
   const std::string scenario_path = runtime::find_project_file(o.scenario);
   const std::string link_path = runtime::find_project_file(o.link);
-  const auto scenario = scenario::load_scenario(scenario_path);
+  auto scenario = scenario::load_scenario(scenario_path);
+  if (o.faults) {
+    if (o.mode != "in-process") throw std::invalid_argument("injected errors can be set only in-process (else in the scenario's workcell.faults)");
+    scenario.workcell.faults = *o.faults;
+  }
   const auto profile = link::load_profile(link_path);
   RunOptions resolved = o;
   resolved.scenario = scenario_path;

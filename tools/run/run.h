@@ -8,13 +8,12 @@
 //    writes the report.
 
 #include "common/link_profile/link_profile.h"
+#include "common/scenario/scenario.h"
 #include "operator_station/app/report.h"
 
+#include <optional>
 #include <string>
 
-namespace teleprog::scenario {
-struct Scenario;
-}
 
 namespace teleprog::run {
 
@@ -28,6 +27,10 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::string commands_out;
   double max_time_s = 900;  ///< mission-time limit
+  /// Remote errors a live session recovers before it gives up (default: the session's).
+  std::optional<int> max_recoveries;
+  /// In-process: replaces the scenario's injected errors (workcell.faults).
+  std::optional<scenario::FaultParams> faults;
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
 };

@@ -1,6 +1,6 @@
 // teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
 //              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
-//              [--log-level debug]
+//              [--max-recoveries N] [--fault-probability P [--fault-seed N]] [--log-level debug]
 #include "common/log/log.h"
 #include "tools/run/run.h"
 #include "tools/teleprog/command_registry.h"
@@ -14,6 +14,8 @@ namespace {
 
 struct RunArgs {
   teleprog::run::RunOptions options;
+  std::optional<double> fault_probability;
+  std::uint64_t fault_seed = 1;
   std::string report;
   std::string log_level = "info";
 };
@@ -33,6 +35,13 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
       ->check(CLI::PositiveNumber);
+  run->add_option("--max-recoveries", args->options.max_recoveries,
+                  "Remote errors a live session recovers before it gives up (default 3)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--fault-probability", args->fault_probability,
+                  "In-process: inject an error into each motion with this probability (replaces workcell.faults)")
+      ->check(CLI::Range(0.0, 0.999999));
+  run->add_option("--fault-seed", args->fault_seed, "Seed of the injected errors");
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,
@@ -40,6 +49,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   run->callback([args] {
     teleprog::log::set_level(args->log_level);
+    if (args->fault_probability) {
+      args->options.faults = teleprog::scenario::FaultParams{};
+      args->options.faults->probability = *args->fault_probability;
+      args->options.faults->seed = args->fault_seed;
+    }
     const auto report = teleprog::run::run_scenario(args->options);
     teleprog::station::write_report(args->report, report);
     std::fputs(teleprog::station::summary_text(report).c_str(), stdout);

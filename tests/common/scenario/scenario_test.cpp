@@ -115,6 +115,29 @@ TEST(Scenario, BoxVerticesAreTheCornersInTheObjectFrame) {
 
 const char* kHead = "robot: puma560.yaml\nscene:\n  objects:\n    - {name: block, shape: {type: box, size_m: [0.1, 0.1, 0.1]}}\n";
 
+TEST(Scenario, InjectedFaultsAreReadWithTheirKindsAndSeed) {
+  const Scenario s = parse(std::string(kHead) +
+                           "workcell:\n  faults: {probability: 0.01, seed: 9, kinds: [unexpected_contact]}\n");
+  EXPECT_DOUBLE_EQ(s.workcell.faults.probability, 0.01);
+  EXPECT_EQ(s.workcell.faults.seed, 9u);
+  ASSERT_EQ(s.workcell.faults.kinds.size(), 1u);
+  EXPECT_EQ(s.workcell.faults.kinds[0], FaultKind::kUnexpectedContact);
+  EXPECT_DOUBLE_EQ(parse(kHead).workcell.faults.probability, 0.0) << "no injection unless asked";
+}
+
+TEST(Scenario, BadInjectedFaultsAreErrorsAtTheField) {
+  const std::string head = std::string(kHead) + "workcell:\n  faults: ";
+  EXPECT_EQ(error_of(head + "{probability: 1}\n"), "s.yaml:6:25: workcell.faults.probability: must be < 1 (every motion would fail)");
+  EXPECT_EQ(error_of(head + "{probability: -0.1}\n"),
+            "s.yaml:6:25: workcell.faults.probability: expected a probability in [0, 1], found -0.100000");
+  EXPECT_EQ(error_of(head + "{kinds: [guard_not_met, slip]}\n"),
+            "s.yaml:6:35: workcell.faults.kinds[1]: unknown fault kind 'slip' (expected guard_not_met or unexpected_contact)");
+  EXPECT_EQ(error_of(head + "{kinds: []}\n"),
+            "s.yaml:6:19: workcell.faults.kinds: expected a non-empty list of guard_not_met, unexpected_contact");
+  EXPECT_EQ(error_of(head + "{rate: 0.1}\n"),
+            "s.yaml:6:12: workcell.faults.rate: unknown key 'rate' (expected one of: probability, seed, kinds)");
+}
+
 TEST(Scenario, OffsetOfAnUnknownObjectIsAnError) {
   EXPECT_EQ(error_of(std::string(kHead) + "truth:\n  offsets:\n    - {object: blok, dxyz_m: [0, 0, 0.01]}\n"),
             "s.yaml:7:16: truth.offsets[0].object: no modelled object named 'blok'");

@@ -146,6 +146,33 @@ TEST(WorkcellRunner, AFailuresAlertIsTheErrorReportWithTheSensedContactAndEveryO
   EXPECT_GT(report->contact.n_W[2], 0.9) << "from the block up towards the tool";
 }
 
+TEST(WorkcellRunner, AnInjectedFaultFailsAMotionThatWouldSucceedAndReportsItAsAnError) {
+  scenario::Scenario s = table_scenario("runner_fault");
+  s.workcell.faults.probability = 0.999;
+  s.workcell.faults.kinds = {scenario::FaultKind::kUnexpectedContact};
+  WorkcellRunner runner(s, puma());
+  const double z0_m = runner.observe().X_WE.translation().z();
+  const auto out = run_program(runner, "Move (<0, 0, 0.05>, 0)\nMove (<0, 0, 0.05>, 0)\n");
+  const auto& results = runner.results();
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].status, "failed");
+  EXPECT_EQ(results[0].termination, control::to_string(control::Termination::kSafetyHold));
+  EXPECT_NE(results[0].reason.find("injected fault: unexpected contact"), std::string::npos) << results[0].reason;
+  EXPECT_EQ(results[1].status, "discarded");
+  EXPECT_EQ(runner.faults().injected(), 1u);
+  // It stopped part way up (between 20 % and 80 % of its planned time: the trapezoid covers less
+  // of the 5 cm early on and more late) and holds there.
+  const double risen_m = results[0].achieved_pose.p_m[2] - z0_m;
+  EXPECT_GT(risen_m, 0.002);
+  EXPECT_LT(risen_m, 0.048);
+  EXPECT_NEAR(runner.observe().X_WE.translation().z(), results[0].achieved_pose.p_m[2], 1e-3);
+  bool reported = false;
+  for (const auto& m : out) {
+    if (const auto* a = std::get_if<transport::Alert>(&m)) reported = a->environment && a->seq == results[0].seq;
+  }
+  EXPECT_TRUE(reported) << "an injected fault goes out with the error report like any failure";
+}
+
 TEST(WorkcellRunner, InvalidAndMalformedCommandsAreRejectedAndTheRobotDoesNotMove) {
   WorkcellRunner runner(table_scenario("runner_reject"), puma());
   runner.step(0.2);
