@@ -46,6 +46,14 @@ std::vector<CommandStream> CommandSender::due_for_retransmission(double now_s) {
   return due;
 }
 
+std::optional<double> CommandSender::next_deadline_s() const {
+  std::optional<double> next;
+  for (const auto& [last_seq, pending] : pending_) {
+    if (!next || pending.deadline_s < *next) next = pending.deadline_s;
+  }
+  return next;
+}
+
 void CommandSender::clear_pending() { pending_.clear(); }
 
 void CommandSender::resync(std::uint64_t next_seq) {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <vector>
 
 namespace teleprog::transport {
@@ -26,6 +27,9 @@ class CommandSender {
   void on_ack(std::uint64_t ack_seq);
   /// Messages whose timeout expired at now_s, marked as retransmissions; their timers restart.
   std::vector<CommandStream> due_for_retransmission(double now_s);
+  /// The earliest time at which due_for_retransmission returns something (nullopt: nothing is
+  /// unacknowledged).
+  std::optional<double> next_deadline_s() const;
 
   std::uint64_t next_seq() const { return next_seq_; }
   std::uint64_t acked_seq() const { return acked_seq_; }

@@ -85,6 +85,15 @@ void ProgramSession::receive(const transport::Message& message, double now_s) {
   supervisor_.on_message(message, now_s);
 }
 
+std::optional<double> ProgramSession::next_event_s(double now_s) const {
+  if (start_s_ < 0) return now_s;
+  std::optional<double> next = supervisor_.next_event_s(now_s);
+  if (next_stream_ < streams_.size() && !supervisor_.halted()) {
+    next = std::max(now_s, next ? std::min(*next, next_ready_s_) : next_ready_s_);
+  }
+  return next;
+}
+
 bool ProgramSession::done() const {
   if (supervisor_.halted()) return true;
   return next_stream_ == streams_.size() && supervisor_.idle();

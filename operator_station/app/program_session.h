@@ -45,6 +45,10 @@ class ProgramSession {
 
   /// Every stream submitted and confirmed, or stopped by a remote error.
   bool done() const;
+  /// The earliest time >= now_s at which poll() may send something without a new message (the
+  /// operator closes the next stream, the supervisor sends or retransmits); nullopt: nothing
+  /// until a message arrives.
+  std::optional<double> next_event_s(double now_s) const;
   std::optional<supervisor::RemoteError> take_error() { return supervisor_.take_error(); }
   supervisor::RunSummary summary() const;
   const std::vector<supervisor::TrackedCommand>& commands() const { return supervisor_.commands(); }

@@ -18,6 +18,7 @@ class ProgramStation final : public Station {
   void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
   std::vector<transport::Message> tick(double now_s) override { return session_.poll(now_s); }
   bool done() const override { return session_.done(); }
+  std::optional<double> next_event_s(double now_s) const override { return session_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return session_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
   std::vector<SentStream> take_streams() override { return session_.take_streams(); }
@@ -43,6 +44,7 @@ class ScriptedStation final : public Station {
   }
 
   bool done() const override { return session_.done(); }
+  std::optional<double> next_event_s(double now_s) const override { return session_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return session_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
   std::vector<SentStream> take_streams() override {

@@ -60,6 +60,9 @@ class Station {
   /// Everything due at now_s (the operator's cycles of a live session included): what to publish.
   virtual std::vector<transport::Message> tick(double now_s) = 0;
   virtual bool done() const = 0;
+  /// The earliest time >= now_s at which tick() may send or change something without a new
+  /// message (nullopt: nothing until one arrives); executors that jump idle time stop there.
+  virtual std::optional<double> next_event_s(double now_s) const = 0;
   virtual supervisor::RunSummary summary() const = 0;
   virtual const std::vector<supervisor::TrackedCommand>& commands() const = 0;
   /// The streams submitted since the last call (for --commands-out).

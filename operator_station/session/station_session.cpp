@@ -192,6 +192,17 @@ void StationSession::apply_staged_poses() {
 
 double StationSession::next_cycle_s() const { return t_loop_s_ + config_.site.loop.period_s; }
 
+std::optional<double> StationSession::next_event_s(double now_s) const {
+  if (start_s_ < 0) return now_s;  // the first poll starts the clock
+  std::optional<double> next = supervisor_.next_event_s(now_s);
+  const auto earliest = [&next, now_s](double t_s) { next = std::max(now_s, next ? std::min(*next, t_s) : t_s); };
+  if (failure_) return next;
+  if (phase_ == Phase::kRunning) earliest(next_cycle_s() - 1e-9);  // cycle_due's tolerance
+  if (phase_ == Phase::kAwaitingEnvironment) earliest(env_deadline_s_ < 0 ? now_s : env_deadline_s_);
+  if (supervisor_.pending_error()) earliest(now_s);  // poll() takes it
+  return next;
+}
+
 bool StationSession::cycle_due(double now_s) const {
   return start_s_ >= 0 && !failure_ && phase_ == Phase::kRunning && next_cycle_s() <= now_s + 1e-9;
 }

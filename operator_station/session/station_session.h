@@ -108,6 +108,11 @@ class StationSession {
   bool cycle_due(double now_s) const;
   /// Mission time of the next cycle.
   double next_cycle_s() const;
+  /// The earliest time >= now_s at which poll() or a cycle may do something without a new
+  /// downlink message: a cycle, a recovery step (a wait for the error report or the environment
+  /// running out, a recovery ready to finish), a send or a retransmission of the supervisor;
+  /// nullopt when nothing happens until a message arrives. For executors that jump idle time.
+  std::optional<double> next_event_s(double now_s) const;
   /// One Cartesian cycle at next_cycle_s(): the operator's events and handle reading, the loop,
   /// the generator, the supervisor. Precondition: cycle_due(input.now_s).
   /// @throws std::logic_error when no cycle is due.

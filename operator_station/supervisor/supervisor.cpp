@@ -149,6 +149,22 @@ std::vector<transport::Message> Supervisor::send_next(double now_s) {
   return out;
 }
 
+bool Supervisor::can_send() const {
+  if (halted_ || aborted_ || next_unsent_ >= commands_.size()) return false;
+  if (config_.policy != Policy::kMoveAndWait) return true;
+  for (std::size_t i = 0; i < next_unsent_; ++i) {
+    if (!is_final(commands_[i].state)) return false;
+  }
+  return true;
+}
+
+std::optional<double> Supervisor::next_event_s(double now_s) const {
+  if (can_send()) return now_s;
+  const auto deadline = sender_.next_deadline_s();
+  if (deadline) return std::max(now_s, *deadline);
+  return std::nullopt;
+}
+
 std::vector<transport::Message> Supervisor::step(double now_s) {
   std::vector<transport::Message> out;
   if (!halted_ && !aborted_) out = send_next(now_s);

@@ -98,6 +98,10 @@ class Supervisor {
 
   /// Messages to publish at now_s: new streams as the policy allows, and retransmissions.
   std::vector<transport::Message> step(double now_s);
+  /// The earliest time >= now_s at which step() may send something without a new message or
+  /// submission: now_s when something can go out, else the next retransmission (nullopt:
+  /// nothing is due until a message arrives). For executors that jump idle time.
+  std::optional<double> next_event_s(double now_s) const;
   /// Handles a downlink message: statuses, and workcell states (whose last_done_seq completes
   /// commands whose status was lost on a lossy downlink); other topics are ignored here.
   void on_message(const transport::Message& message, double now_s);
@@ -106,6 +110,8 @@ class Supervisor {
   bool halted() const { return halted_; }
   /// The newest remote error not yet taken (once each).
   std::optional<RemoteError> take_error();
+  /// An error waits to be taken.
+  bool pending_error() const { return pending_error_.has_value(); }
   /// The operator's resume: the workcell resynchronises to the next sequence number and executes
   /// again. Returns the control message to send. @throws std::logic_error when not halted.
   transport::OperatorControl resume(double now_s);
@@ -125,6 +131,8 @@ class Supervisor {
  private:
   TrackedCommand* find_mutable(std::uint64_t seq);
   std::vector<transport::Message> send_next(double now_s);
+  /// The policy lets the next unsent command go now.
+  bool can_send() const;
   transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s);
   void count_uplink(const transport::Message& message);
   void infer_failure(const transport::WorkcellState& state, double now_s);

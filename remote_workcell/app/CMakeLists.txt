@@ -1,4 +1,4 @@
-tp_library(tp_workcell_app SOURCES error_report.cpp link_responder.cpp workcell_runner.cpp
+tp_library(tp_workcell_app SOURCES error_report.cpp link_responder.cpp workcell_runner.cpp workcell_runner_idle.cpp
   PUBLIC_DEPS tp_transport tp_interpreter tp_control tp_faults tp_scenario tp_robot
   PRIVATE_DEPS tp_sim tp_lang tp_log)
 tp_executable(remote_workcell SOURCES main.cpp

@@ -310,7 +310,10 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
     const auto u = controller_->step(controller_input(), sim_->dt_s());
     sim_->set_joint_torques(u.tau);
     sim_->set_gripper_opening(u.gripper_opening_cmd_m);
+    const geometry::Vector6 deflection_before = sim_->wrist_deflection();
+    const double opening_before_m = sim_->gripper().opening_m;
     sim_->step();
+    note_motion(deflection_before, opening_before_m);
     if (trace_on_) {
       trace_.push_back({time_s(), sim_->X_WE(), sim_->wrench_S(), interpreter_.executing_seq()});
     }

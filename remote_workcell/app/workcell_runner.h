@@ -76,6 +76,21 @@ class WorkcellRunner {
   double physics_dt_s() const;
   /// Nothing queued, nothing running.
   bool idle() const;
+
+  // Idle jumps (tools/run/rig.h; workcell_runner_idle.cpp).
+  /// Idle, and nothing moves: the arm's joints, the wrist's deflection, the fingers and every
+  /// object are still (below kRestSpeed over the last physics step).
+  bool at_rest() const;
+  /// Mission time at which step() emits the next WorkcellState (once time_s() reaches it).
+  double next_state_s() const { return next_state_s_; }
+  /// Advances the clock by `steps` physics steps without simulating them, for a workcell
+  /// at_rest(): only the sensor noise is drawn as the steps would draw it, so the readings after
+  /// the jump are those of a stepped run. Nothing is emitted (the caller stops before the next
+  /// state is due). Precondition: at_rest().
+  void skip_steps(long steps);
+  /// Joint and object speeds, and wrist and finger rates, below which the workcell is at rest
+  /// [rad/s, m/s]: over a 0.5 s jump such a drift stays below a micrometre.
+  static constexpr double kRestSpeed = 1e-6;
   bool halted() const { return interpreter_.halted(); }
   const std::vector<CommandResult>& results() const { return results_; }
   /// Enables recording a TraceRow every physics step.
@@ -114,6 +129,8 @@ class WorkcellRunner {
   std::string payload_object_;  // what the controller's payload compensation is for
   bool running_primitive_ = false;
   double next_state_s_ = 0.0;
+  void note_motion(const geometry::Vector6& deflection_before, double opening_before_m);
+  double last_rate_ = 1.0;  // the wrist's and the fingers' fastest rate over the last step (at_rest)
   std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;
 };
 

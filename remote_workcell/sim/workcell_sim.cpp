@@ -670,6 +670,11 @@ void WorkcellSim::step(double dt_s) {
   const long n = std::max(1L, std::lround(dt_s / impl_->dt));
   for (long i = 0; i < n; ++i) impl_->step_once();
 }
+void WorkcellSim::skip_steps(long steps) {
+  Impl& m = *impl_;
+  m.steps += std::max(0L, steps);
+  m.time = static_cast<double>(m.steps) * m.dt;  // as step_once counts it
+}
 double WorkcellSim::dt_s() const { return impl_->dt; }
 double WorkcellSim::time_s() const { return impl_->time; }
 Joints WorkcellSim::q() const { return impl_->q(); }
@@ -742,6 +747,7 @@ std::vector<ObjectState> WorkcellSim::objects() const {
     const Vector3 w = eig(b.body->getAngularVelocity());
     s.w_W = w;
     s.v_W = eig(b.body->getLinearVelocity()) + w.cross(s.X_WO.translation() - X_WC.translation());
+    s.sleeping = b.body->getActivationState() == ISLAND_SLEEPING;
     result.push_back(s);
   }
   return result;

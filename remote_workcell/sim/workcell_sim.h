@@ -81,6 +81,7 @@ struct ObjectState {
   Vector3 v_W = Vector3::Zero();  ///< velocity of the object origin
   Vector3 w_W = Vector3::Zero();
   bool fixed = true;
+  bool sleeping = false;  ///< deactivated by the physics at rest: not integrated until woken
 };
 
 struct GripperState {
@@ -108,6 +109,9 @@ class WorkcellSim {
   void step();
   /// round(dt_s * physics_hz) physics steps (at least one).
   void step(double dt_s);
+  /// Advances the clock by `steps` physics steps without simulating them: for a world at rest,
+  /// where stepping would change nothing (the in-process rig's idle jump). steps >= 0.
+  void skip_steps(long steps);
   double dt_s() const;
   double time_s() const;
 

@@ -1,5 +1,7 @@
 #include "tools/run/rig.h"
 
+#include "tools/run/idle_jump.h"
+
 #include "common/time/clock.h"
 #include "idl/dds/dds_endpoint.h"
 #include "link_emulator/link/in_memory_link.h"
@@ -7,6 +9,7 @@
 #include "remote_workcell/sim/workcell_sim.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace teleprog::run {
 
@@ -75,10 +78,28 @@ bool InProcessRig::tick() {
   return false;
 }
 
+void InProcessRig::jump_idle(double max_time_s) {
+  if (!options_.jump_idle || !workcell_->at_rest()) return;
+  const double now_s = parts_->clock.now_s();
+  const double dt_s = workcell_->physics_dt_s();
+  const double until_s =
+      idle_until_s(parts_->channel.next_delivery_time(), link_up_ ? station_.next_event_s(now_s) : std::nullopt,
+                   workcell_->next_state_s(), dt_s, max_time_s);
+  const std::int64_t ticks = idle_ticks(std::llround(now_s / dt_s), dt_s, until_s);
+  if (ticks <= 0) return;
+  workcell_->skip_steps(static_cast<long>(ticks));
+  parts_->clock.advance_to(workcell_->time_s());
+  jumped_steps_ += ticks;
+}
+
 bool InProcessRig::run(double max_time_s) {
   const double wall_start_s = time::SteadyClock::steady_now_s();
   bool done = false;
-  while (!done && parts_->clock.now_s() < max_time_s) done = tick();
+  while (!done && parts_->clock.now_s() < max_time_s) {
+    jump_idle(max_time_s);
+    if (parts_->clock.now_s() >= max_time_s) break;
+    done = tick();
+  }
   wall_s_ += time::SteadyClock::steady_now_s() - wall_start_s;
   return done;
 }

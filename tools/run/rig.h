@@ -1,7 +1,8 @@
 #pragma once
 // The in-process rig: a station (a written program or a live session with its operator), the
 // in-memory link with the emulator's model and seed, and the workcell runner, in one process on a
-// simulated clock stepped at the workcell's physics rate (1 ms), as fast as the CPU allows. Used by
+// simulated clock stepped at the workcell's physics rate (1 ms), as fast as the CPU allows, or
+// jumped over idle time (RigOptions::jump_idle, idle_jump.h). Used by
 // `teleprog run --mode in-process`, the experiments and the tests; the same inputs and seed give
 // the same report, wall time aside.
 //
@@ -14,6 +15,7 @@
 #include "operator_station/app/report.h"
 #include "operator_station/app/station_driver.h"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -28,6 +30,9 @@ struct RigOptions {
   std::uint64_t seed = 1;  ///< the link's draws
   /// Called with every stream the station submits (for --commands-out).
   std::function<void(const station::SentStream&)> on_stream;
+  /// Jump the clock over idle time instead of stepping the physics through it (idle_jump.h):
+  /// the same events at the same ticks, the resting physics left as it is.
+  bool jump_idle = false;
 };
 
 /// The workcell's state period for a link: sparse enough to leave a slow downlink to the
@@ -51,6 +56,8 @@ class InProcessRig {
   station::RunReport report() const;
 
   double now_s() const;
+  /// Physics steps jumped over so far (RigOptions::jump_idle).
+  std::int64_t jumped_steps() const { return jumped_steps_; }
   const workcell::WorkcellRunner& workcell() const { return *workcell_; }
   /// Every remote error the station took, in order.
   const std::vector<supervisor::RemoteError>& errors() const { return errors_; }
@@ -59,6 +66,8 @@ class InProcessRig {
   /// One physics step of the workcell with the link and the station around it; true when the
   /// station is done (checked once the messages due now reached it, before the workcell steps).
   bool tick();
+  /// With jump_idle: skips the ticks before the next event while the workcell is at rest.
+  void jump_idle(double max_time_s);
   struct Parts;
   const scenario::Scenario& scenario_;
   station::Station& station_;
@@ -69,6 +78,7 @@ class InProcessRig {
   std::uint64_t downlink_bytes_ = 0;
   bool link_up_ = false;
   double wall_s_ = 0;
+  std::int64_t jumped_steps_ = 0;
 };
 
 }  // namespace teleprog::run

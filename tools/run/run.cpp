@@ -6,8 +6,12 @@
 #include "idl/dds/dds_endpoint.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "operator_station/supervisor/supervisor.h"
+#include "remote_workcell/app/workcell_runner.h"
 #include "tools/run/rig.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -21,14 +25,15 @@ extern char** environ;
 namespace teleprog::run {
 namespace {
 
-station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
-                              const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
+RunOutcome in_process(const RunOptions& o, const scenario::Scenario& scenario,
+                      const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
   station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
   if (o.max_recoveries) options.max_recoveries = *o.max_recoveries;
   auto station = station::make_station(scenario, program, options);
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.jump_idle = o.jump_idle;
   if (!o.commands_out.empty()) {
     commands.open(o.commands_out);
     if (!commands) throw std::runtime_error("cannot write '" + o.commands_out + "'");
@@ -38,7 +43,12 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
   }
   InProcessRig rig(scenario, profile, *station, rig_options);
   rig.run(o.max_time_s);
-  return rig.report();
+  RunOutcome outcome;
+  outcome.report = rig.report();
+  outcome.motions = count_motions(station->commands());
+  outcome.faults_injected = rig.workcell().faults().injected();
+  outcome.jumped_steps = rig.jumped_steps();
+  return outcome;
 }
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -109,7 +119,27 @@ std::optional<std::string> program_path_of(const RunOptions& o, const scenario::
 
 }  // namespace
 
-station::RunReport run_scenario(const RunOptions& o) {
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands) {
+  MotionCounts m;
+  double total_s = 0;
+  std::uint64_t timed = 0;
+  for (const auto& c : commands) {
+    if (!supervisor::is_elementary_motion(c.command.op)) continue;
+    if (c.state == supervisor::CommandState::kFailed) ++m.failed;
+    if (c.state != supervisor::CommandState::kDone) continue;
+    ++m.done;
+    if (c.started_s >= 0) {
+      total_s += c.finished_s - c.started_s;
+      ++timed;
+    }
+  }
+  m.mean_done_s = timed > 0 ? total_s / static_cast<double>(timed) : 0.0;
+  return m;
+}
+
+station::RunReport run_scenario(const RunOptions& o) { return run_scenario_outcome(o).report; }
+
+RunOutcome run_scenario_outcome(const RunOptions& o) {
   if (o.mode != "in-process" && o.mode != "distributed") {
     throw std::invalid_argument("unknown mode '" + o.mode + "' (expected distributed or in-process)");
   }
@@ -121,14 +151,27 @@ station::RunReport run_scenario(const RunOptions& o) {
     if (o.mode != "in-process") throw std::invalid_argument("injected errors can be set only in-process (else in the scenario's workcell.faults)");
     scenario.workcell.faults = *o.faults;
   }
-  const auto profile = link::load_profile(link_path);
+  auto profile = link::load_profile(link_path);
+  if (o.delay_s) {
+    if (!(*o.delay_s >= 0) || !std::isfinite(*o.delay_s)) {
+      throw std::invalid_argument("the one-way delay must be finite and >= 0 s, got " + std::to_string(*o.delay_s));
+    }
+    profile.uplink.delay_s = profile.downlink.delay_s = *o.delay_s;
+    profile.name += fmt::format(" @ tau {:g} s", *o.delay_s);
+  }
   RunOptions resolved = o;
   resolved.scenario = scenario_path;
   const std::optional<std::string> program_path = program_path_of(o, scenario);
   std::optional<lang::Program> program;
   if (program_path) program = lang::load_program_file(*program_path);
-  station::RunReport report = o.mode == "in-process" ? in_process(resolved, scenario, program, profile)
-                                                     : distributed(resolved, program_path.value_or(""), link_path, profile);
+  RunOutcome outcome;
+  if (o.mode == "in-process") {
+    outcome = in_process(resolved, scenario, program, profile);
+  } else {
+    if (o.delay_s) throw std::invalid_argument("a replaced delay needs the in-process mode (or a profile with that delay)");
+    outcome.report = distributed(resolved, program_path.value_or(""), link_path, profile);
+  }
+  station::RunReport& report = outcome.report;
   report.scenario = o.scenario;
   report.program = program_path ? *program_path : "(live: plan of " + scenario_path + ")";
   report.link_profile = profile.name;
@@ -136,7 +179,7 @@ station::RunReport run_scenario(const RunOptions& o) {
   report.mode = o.mode;
   report.seed = o.seed;
   report.one_way_delay_s = profile.uplink.delay_s;
-  return report;
+  return outcome;
 }
 
 }  // namespace teleprog::run

@@ -11,8 +11,10 @@
 #include "common/scenario/scenario.h"
 #include "operator_station/app/report.h"
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 
 namespace teleprog::run {
@@ -22,6 +24,8 @@ struct RunOptions {
   std::string program;      ///< a teleprogram (default: the scenario's `program:`; none and a
                             ///< `plan:` in the scenario: a live session)
   std::string link;         ///< link profile YAML
+  /// Replaces the profile's one-way delay, both ways (the delay sweeps: "earth_moon @ tau 5 s").
+  std::optional<double> delay_s;
   std::string policy = "teleprogramming";
   std::string mode = "in-process";
   std::uint64_t seed = 1;
@@ -29,14 +33,35 @@ struct RunOptions {
   double max_time_s = 900;  ///< mission-time limit
   /// Remote errors a live session recovers before it gives up (default: the session's).
   std::optional<int> max_recoveries;
+  /// In-process: jump the clock over idle time (RigOptions::jump_idle).
+  bool jump_idle = false;
   /// In-process: replaces the scenario's injected errors (workcell.faults).
   std::optional<scenario::FaultParams> faults;
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
 };
 
+/// The elementary motions (supervisor::is_elementary_motion: the seed's §2.2 "elementary task
+/// commands") of a run, from the station's tracked commands.
+struct MotionCounts {
+  std::uint64_t done = 0;     ///< confirmed done
+  std::uint64_t failed = 0;   ///< failed at the remote (each one an error)
+  double mean_done_s = 0;     ///< mean start-to-done time of the done ones with a start [s]
+};
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands);
+
+/// A run's report and what the experiments measure beyond it (in-process only).
+struct RunOutcome {
+  station::RunReport report;
+  MotionCounts motions;
+  std::uint64_t faults_injected = 0;  ///< errors the workcell's fault injector made
+  std::int64_t jumped_steps = 0;      ///< physics steps jumped over (RunOptions::jump_idle)
+};
+
 /// @throws config::Error, std::invalid_argument or std::runtime_error naming the file or value at
 /// fault (a scenario with neither a plan nor a program, and no --program, among them).
 station::RunReport run_scenario(const RunOptions& options);
+/// The same, with the outcome's figures (distributed runs fill in only the report).
+RunOutcome run_scenario_outcome(const RunOptions& options);
 
 }  // namespace teleprog::run

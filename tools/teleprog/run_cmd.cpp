@@ -1,4 +1,4 @@
-// teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
+// teleprog run --scenario S --link PROFILE [--delay TAU] [--program P.tp] [--policy teleprogramming|move-and-wait]
 //              [--mode distributed|in-process] [--seed N] --report R.json [--commands-out C.txt]
 //              [--max-recoveries N] [--fault-probability P [--fault-seed N]] [--log-level debug]
 #include "common/log/log.h"
@@ -26,6 +26,8 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--scenario", args->options.scenario, "Scenario YAML")->required();
   run->add_option("--link", args->options.link, "Link profile YAML")->required();
   run->add_option("--program", args->options.program, "Teleprogram (default: the scenario's program:)");
+  run->add_option("--delay", args->options.delay_s, "In-process: replace the link's one-way delay, both ways [s]")
+      ->check(CLI::NonNegativeNumber);
   run->add_option("--policy", args->options.policy, "teleprogramming or move-and-wait")
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
@@ -42,6 +44,8 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
                   "In-process: inject an error into each motion with this probability (replaces workcell.faults)")
       ->check(CLI::Range(0.0, 0.999999));
   run->add_option("--fault-seed", args->fault_seed, "Seed of the injected errors");
+  run->add_flag("--jump-idle", args->options.jump_idle,
+                "In-process: jump the simulated clock over idle time (docs/experiments.md)");
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,
