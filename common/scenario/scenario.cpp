@@ -277,30 +277,29 @@ const char* fault_kind_name(FaultKind kind) {
   return kind == FaultKind::kGuardNotMet ? "guard_not_met" : "unexpected_contact";
 }
 
+std::vector<FaultKind> parse_fault_kinds(const config::Node& list) {
+  if (!list.is_sequence() || list.size() == 0) list.fail("expected a non-empty list of guard_not_met, unexpected_contact");
+  std::vector<FaultKind> kinds;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string name = list.at(i).as<std::string>();
+    FaultKind kind = FaultKind::kGuardNotMet;
+    if (name == "unexpected_contact") {
+      kind = FaultKind::kUnexpectedContact;
+    } else if (name != "guard_not_met") {
+      list.at(i).fail("unknown fault kind '" + name + "' (expected guard_not_met or unexpected_contact)");
+    }
+    if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) list.at(i).fail("'" + name + "' is listed twice");
+    kinds.push_back(kind);
+  }
+  return kinds;
+}
+
 FaultParams parse_faults(const config::Node& node) {
   node.check_keys({"probability", "seed", "kinds"});
   FaultParams f;
   f.probability = config::optional_probability(node, "probability", f.probability);
-  if (f.probability >= 1.0) node["probability"].fail("must be < 1 (every motion would fail)");
   f.seed = node.optional<std::uint64_t>("seed", f.seed);
-  if (node.has("kinds")) {
-    const config::Node list = node["kinds"];
-    if (!list.is_sequence() || list.size() == 0) list.fail("expected a non-empty list of guard_not_met, unexpected_contact");
-    f.kinds.clear();
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string name = list.at(i).as<std::string>();
-      FaultKind kind = FaultKind::kGuardNotMet;
-      if (name == "guard_not_met") {
-        kind = FaultKind::kGuardNotMet;
-      } else if (name == "unexpected_contact") {
-        kind = FaultKind::kUnexpectedContact;
-      } else {
-        list.at(i).fail("unknown fault kind '" + name + "' (expected guard_not_met or unexpected_contact)");
-      }
-      if (std::find(f.kinds.begin(), f.kinds.end(), kind) != f.kinds.end()) list.at(i).fail("'" + name + "' is listed twice");
-      f.kinds.push_back(kind);
-    }
-  }
+  if (node.has("kinds")) f.kinds = parse_fault_kinds(node["kinds"]);
   return f;
 }
 

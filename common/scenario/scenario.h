@@ -171,10 +171,12 @@ const char* fault_kind_name(FaultKind kind);
 /// Injected errors (experiments on seed §4.10 Eq. 3, docs/experiments.md): every elementary motion
 /// the workcell starts (Move, Slide, Pivot; not the primitives of an autonomous Insert) fails
 /// with `probability`, independently, as one of `kinds` drawn uniformly. Seeded: the same seed
-/// and the same motions give the same faults. The expected number of motions done between two
-/// injected errors is n = (1 - p) / p, so p = 1 / (n + 1).
+/// and the same motions give the same faults. With guard_not_met alone every motion still runs
+/// to its end, and n, the motions per error (the failing one included), is 1 / p on average:
+/// p = 1 makes every motion an error, the seed's n = 1 (move-and-wait's round trip per motion).
+/// An unexpected contact stops a motion short, so its redo is a motion of its own.
 struct FaultParams {
-  double probability = 0.0;  ///< per motion, in [0, 1); 0: no injection
+  double probability = 0.0;  ///< per motion, in [0, 1]; 0: no injection
   std::uint64_t seed = 1;
   std::vector<FaultKind> kinds{FaultKind::kGuardNotMet, FaultKind::kUnexpectedContact};
 };
@@ -258,8 +260,10 @@ Shape parse_shape(const config::Node& node, const std::string& base_dir);
 geometry::Pose parse_pose(const config::Node& node);  ///< {xyz_m, rpy_rad}, both optional
 Truth parse_truth(const config::Node& node, const std::string& base_dir);
 WorkcellParams parse_workcell(const config::Node& node);
-/// `workcell.faults`: {probability: p in [0, 1), seed, kinds: [guard_not_met, unexpected_contact]}.
+/// `workcell.faults`: {probability: p in [0, 1], seed, kinds: [guard_not_met, unexpected_contact]}.
 /// @throws config::Error at the field (p out of range, an unknown or repeated kind, no kind).
 FaultParams parse_faults(const config::Node& node);
+/// A list of fault kind names. @throws config::Error at the entry (unknown, repeated) or the list (empty).
+std::vector<FaultKind> parse_fault_kinds(const config::Node& list);
 
 }  // namespace teleprog::scenario

@@ -8,8 +8,8 @@ namespace teleprog::faults {
 using control::Termination;
 
 FaultInjector::FaultInjector(const scenario::FaultParams& params) : params_(params), rng_(params.seed) {
-  if (!(params_.probability >= 0 && params_.probability < 1)) {
-    throw std::invalid_argument("faults.probability: must be in [0, 1), got " + std::to_string(params_.probability));
+  if (!(params_.probability >= 0 && params_.probability <= 1)) {
+    throw std::invalid_argument("faults.probability: must be in [0, 1], got " + std::to_string(params_.probability));
   }
   if (params_.probability > 0 && params_.kinds.empty()) {
     throw std::invalid_argument("faults.kinds: at least one kind is needed for a probability > 0");

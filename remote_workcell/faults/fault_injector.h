@@ -1,8 +1,8 @@
 #pragma once
 // The workcell's fault injector (experiments on seed §4.10 Eq. 3, docs/experiments.md): with the
 // per-motion probability of scenario::FaultParams it turns an elementary motion into a remote
-// error, so that n, the commands executed between errors, is set by the experiment
-// (n = (1 - p) / p on average). Two kinds, as the seed's §4.8-4.9 errors:
+// error, so that n, the commands executed per error, is set by the experiment (n = 1 / p on
+// average with guard_not_met). Two kinds, as the seed's §4.8-4.9 errors:
 //  - guard not met: the motion runs to its planned end and is then reported failed as a guarded
 //    motion whose terminating event never came (control::Termination::kGuardNotMet);
 //  - unexpected contact: the motion stops at a point of its plan drawn uniformly in [0.2, 0.8] of
@@ -32,7 +32,7 @@ namespace teleprog::faults {
 
 class FaultInjector {
  public:
-  /// @throws std::invalid_argument for a probability outside [0, 1) or no kinds with p > 0.
+  /// @throws std::invalid_argument for a probability outside [0, 1] or no kinds with p > 0.
   explicit FaultInjector(const scenario::FaultParams& params);
 
   /// A primitive starts. Motions (Move, Slide, Pivot) outside an autonomous Insert are the

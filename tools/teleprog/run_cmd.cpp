@@ -42,7 +42,7 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--fault-probability", args->fault_probability,
                   "In-process: inject an error into each motion with this probability (replaces workcell.faults)")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(CLI::Range(0.0, 1.0));
   run->add_option("--fault-seed", args->fault_seed, "Seed of the injected errors");
   run->add_flag("--jump-idle", args->options.jump_idle,
                 "In-process: jump the simulated clock over idle time (docs/experiments.md)");

@@ -127,7 +127,6 @@ TEST(Scenario, InjectedFaultsAreReadWithTheirKindsAndSeed) {
 
 TEST(Scenario, BadInjectedFaultsAreErrorsAtTheField) {
   const std::string head = std::string(kHead) + "workcell:\n  faults: ";
-  EXPECT_EQ(error_of(head + "{probability: 1}\n"), "s.yaml:6:25: workcell.faults.probability: must be < 1 (every motion would fail)");
   EXPECT_EQ(error_of(head + "{probability: -0.1}\n"),
             "s.yaml:6:25: workcell.faults.probability: expected a probability in [0, 1], found -0.100000");
   EXPECT_EQ(error_of(head + "{kinds: [guard_not_met, slip]}\n"),

@@ -129,7 +129,8 @@ TEST(FaultInjector, OnlyMotionsOutsideAnAutonomousProcedureDraw) {
 }
 
 TEST(FaultInjector, AProbabilityOutsideItsRangeOrWithoutKindsIsRejected) {
-  EXPECT_THROW(FaultInjector(params(1.0, {FaultKind::kGuardNotMet})), std::invalid_argument);
+  EXPECT_THROW(FaultInjector(params(1.5, {FaultKind::kGuardNotMet})), std::invalid_argument);
+  EXPECT_NO_THROW(FaultInjector(params(1.0, {FaultKind::kGuardNotMet}))) << "n = 1: every motion an error";
   EXPECT_THROW(FaultInjector(params(-0.1, {FaultKind::kGuardNotMet})), std::invalid_argument);
   EXPECT_THROW(FaultInjector(params(0.1, {})), std::invalid_argument);
 }
