@@ -125,15 +125,15 @@ MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& comman
   std::uint64_t timed = 0;
   for (const auto& c : commands) {
     if (!supervisor::is_elementary_motion(c.command.op)) continue;
-    if (c.state == supervisor::CommandState::kFailed) ++m.failed;
-    if (c.state != supervisor::CommandState::kDone) continue;
-    ++m.done;
-    if (c.started_s >= 0) {
+    const bool failed = c.state == supervisor::CommandState::kFailed;
+    if (failed) ++m.failed;
+    if (c.state == supervisor::CommandState::kDone) ++m.done;
+    if ((failed || c.state == supervisor::CommandState::kDone) && c.started_s >= 0 && c.finished_s >= c.started_s) {
       total_s += c.finished_s - c.started_s;
       ++timed;
     }
   }
-  m.mean_done_s = timed > 0 ? total_s / static_cast<double>(timed) : 0.0;
+  m.mean_s = timed > 0 ? total_s / static_cast<double>(timed) : 0.0;
   return m;
 }
 

@@ -46,7 +46,10 @@ struct RunOptions {
 struct MotionCounts {
   std::uint64_t done = 0;     ///< confirmed done
   std::uint64_t failed = 0;   ///< failed at the remote (each one an error)
-  double mean_done_s = 0;     ///< mean start-to-done time of the done ones with a start [s]
+  /// Mean start-to-end time of the executed ones (done or failed) whose start came back [s]: the
+  /// seed's t, "the time an elementary command takes to execute" (an injected guard-not-met
+  /// failure runs its motion to the end).
+  double mean_s = 0;
 };
 MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands);
 

@@ -52,7 +52,7 @@ void fill_outcome(Row& r, const run::RunOutcome& out) {
   r["motions_failed"] = std::to_string(out.motions.failed);
   r["faults_injected"] = std::to_string(out.faults_injected);
   r["jumped_steps"] = std::to_string(out.jumped_steps);
-  const Theory th = theory_of(out.report.one_way_delay_s, out.motions.done, out.motions.failed, out.motions.mean_done_s,
+  const Theory th = theory_of(out.report.one_way_delay_s, out.motions.done, out.motions.failed, out.motions.mean_s,
                               s.stats.errors_detected);
   r["t_s"] = g(th.t_s);
   r["n"] = g(th.n);

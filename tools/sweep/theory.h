@@ -3,7 +3,7 @@
 // measured, as the sweep's rows and plots use them:
 //   N       the elementary motions executed (Move, Slide, Pivot, Grasp, Release, Insert), done or
 //           failed: an injected guard-not-met fault runs its motion to the end and then fails it
-//   t       the mean time of a done elementary motion
+//   t       the mean time of an executed elementary motion (done or failed)
 //   n       motions per error: N / max(1, errors) (a run without errors counts its end as the one
 //           intervention, as the report's mean_commands_between_errors does)
 //   T_task  N x t, the task's time without delay
