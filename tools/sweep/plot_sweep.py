@@ -50,9 +50,16 @@ def short_name(row):
     return os.path.splitext(os.path.basename(s.split("+")[0]))[0]
 
 
-def mean(values):
-    values = [v for v in values if v is not None]
-    return sum(values) / len(values) if values else float("nan")
+def pooled(rows):
+    """The t and n of a group of runs: t = sum(T_task) / sum(N), n = sum(N) / sum(N / n).
+
+    The runs' own mean of t or n would weigh a 30-motion run like a 240-motion one, and n of a
+    run without errors is its N (its end counts as the one intervention), so a plain mean of n
+    over runs of different lengths means nothing."""
+    N = [number(r, "T_task_s") / number(r, "t_s") for r in rows]
+    t = sum(number(r, "T_task_s") for r in rows) / sum(N)
+    n = sum(N) / sum(k / number(r, "n") for k, r in zip(N, rows))
+    return t, n
 
 
 def save(fig, out, name):
@@ -90,7 +97,7 @@ def fig1(rows, out):
     lines = []
     for tau in sorted(groups):
         g = sorted(groups[tau], key=lambda r: number(r, "T_task_s"))
-        t = mean(number(r, "t_s") for r in g)
+        t, _ = pooled(g)
         xs = [number(r, "T_task_s") / 60 for r in g]
         pts = ax.plot(xs, [number(r, "task_time_s") / 60 for r in g], "o")[0]
         top = max(xs) * 1.05
@@ -122,12 +129,14 @@ def fig3(rows, out):
     for key in sorted(groups, key=lambda k: float(k) if k != "none" else 1e9):
         g = sorted(groups[key], key=lambda r: number(r, "T_task_s"))
         tau = tau_of(g[0])
-        t, n = mean(number(r, "t_s") for r in g), mean(number(r, "n") for r in g)
+        t, n = pooled(g)
         xs = [number(r, "T_task_s") / 60 for r in g]
         pts = ax.plot(xs, [number(r, "task_time_s") / 60 for r in g], "o")[0]
+        ax.plot(xs, [eq3(tau, number(r, "t_s"), number(r, "n"), number(r, "T_task_s")) / 60 for r in g], "_",
+                ms=12, color=pts.get_color())
         top = max(xs) * 1.05
         ax.plot([0, top], [0, eq3(tau, t, n, top)], "-", color=pts.get_color(),
-                label=f"injected n = {key}: Eq. 3, measured n = {n:.1f}, t = {t:.3f} s")
+                label=f"injected n = {key}: Eq. 3, measured n = {n:.1f}, t = {t:.3f} s (pooled)")
         for r in g:
             pred = eq3(tau, number(r, "t_s"), number(r, "n"), number(r, "T_task_s"))
             lines.append([key, short_name(r), f"{number(r, 'T_task_s'):.1f}", f"{number(r, 'n'):.2f}",
@@ -141,7 +150,7 @@ def fig3(rows, out):
     ax.set_ylabel("total time T_total [min]")
     taus = sorted({tau_of(r) for r in tp})
     ax.set_title(f"Figure 3 analogue: teleprogramming, τ = {', '.join(f'{x:g}' for x in taus)} s, t ≈ 1 s\n"
-                 + THEORY_NOTE, fontsize=10)
+                 + THEORY_NOTE + "\n(dashes: Eq. 3 from each run's own t and n)", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     save(fig, out, "fig3")
@@ -165,7 +174,7 @@ def ratio_panel(ax, name, rows, marks, lines):
         taus = [tau_of(r) for r in g]
         ratio = [number(r, "task_time_s") / number(r, "T_task_s") for r in g]
         pts = ax.plot(taus, ratio, style, label=f"{policy} (measured)")[0]
-        t, n = mean(number(r, "t_s") for r in g), mean(number(r, "n") for r in g)
+        t, n = pooled(g)
         top = max(taus)
         xs = [top * i / 50 for i in range(51)]
         theory = [1 + 2 * x / t for x in xs] if policy == "move-and-wait" else [1 + 2 * x / (n * t) for x in xs]
@@ -222,12 +231,16 @@ def worked(rows, out):
                       f"{number(r, 'task_time_s') / 60:.1f}", f"{pred / 60:.1f} ({'Eq. 1' if mw else 'Eq. 3'})",
                       off(number(r, "task_time_s"), pred), f"{number(r, 'wall_time_s'):.0f}"])
     xs = range(len(labels))
-    ax.bar([x - 0.2 for x in xs], measured, 0.4, label="measured")
-    ax.bar([x + 0.2 for x in xs], predicted, 0.4, label="formula from the measured t and n")
+    for shift, values, label in ((-0.2, measured, "measured"), (0.2, predicted, "Eq. 1 / Eq. 3 from the measured t and n")):
+        bars = ax.bar([x + shift for x in xs], values, 0.4, label=label)
+        for bar, v in zip(bars, values):
+            ax.text(bar.get_x() + bar.get_width() / 2, v * 1.05, f"{v:.1f} min", ha="center", fontsize=7)
     ax.set_xticks(list(xs), labels)
     ax.set_yscale("log")
+    ax.set_ylim(bottom=1, top=max(measured + predicted) * 2)
     ax.set_ylabel("total time [min]")
-    ax.set_title("The seed's worked example: 20 min of 1 s motions, τ = 10 s\n" + THEORY_NOTE, fontsize=9)
+    ax.set_title("The seed's worked example: 20 min of 1 s motions, τ = 10 s\n"
+                 "bars: measured, and the seed's formula from the runs' measured t and n", fontsize=9)
     ax.legend(fontsize=8)
     save(fig, out, "worked_example")
     return table("The worked example (seed §2.2, §4.10)",
