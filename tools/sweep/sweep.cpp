@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -88,7 +89,14 @@ std::string describe(const GridPoint& p, const Row& r) {
   if (p.tau_s) d += fmt::format(" @ tau {:g} s", *p.tau_s);
   if (p.fault) d += fmt::format(", p {:.4g}", p.fault->p);
   const std::string& status = r.at("status");
-  if (status == "ok") return d + fmt::format(": ok, task {} s", r.count("task_time_s") ? r.at("task_time_s") : "?");
+  if (status == "ok") {
+    // The CSV keeps the report's full precision; the progress line rounds to the millisecond.
+    const auto it = r.find("task_time_s");
+    char* end = nullptr;
+    const double task_s = it == r.end() ? 0 : std::strtod(it->second.c_str(), &end);
+    if (it == r.end() || end == it->second.c_str()) return d + ": ok, task ? s";
+    return d + fmt::format(": ok, task {:.3f} s", task_s);
+  }
   return d + ": " + status + " (" + r.at("error") + ")";
 }
 
