@@ -18,6 +18,7 @@ class ProgramStation final : public Station {
   void receive(const transport::Message& m, double now_s) override { session_.receive(m, now_s); }
   std::vector<transport::Message> tick(double now_s) override { return session_.poll(now_s); }
   bool done() const override { return session_.done(); }
+  std::optional<double> next_event_s(double now_s) const override { return session_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return session_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
   std::vector<SentStream> take_streams() override { return session_.take_streams(); }
@@ -87,6 +88,8 @@ session::SessionConfig live_config(const session::SessionModel& model, const Sta
   config.site.gripper_opening_m = model.gripper_opening_m;
   config.supervisor = o.supervisor;
   config.environment_timeout_s = o.environment_timeout_s;
+  config.report_timeout_s = o.report_timeout_s;
+  config.max_recoveries = o.max_recoveries;
   return config;
 }
 
@@ -111,6 +114,7 @@ StationOptions options_for(const std::string& policy, const std::optional<link::
     const double round_trip_s = link->uplink.delay_s + link->downlink.delay_s;
     o.supervisor.retransmit_timeout_s = supervisor::retransmit_timeout_for(round_trip_s);
     o.environment_timeout_s = o.supervisor.retransmit_timeout_s;
+    if (link->downlink.bandwidth_bps > 0) o.report_timeout_s += 8.0 * kErrorReportBytes / link->downlink.bandwidth_bps;
   }
   o.supervisor.wire_size = std::move(wire_size);
   return o;

@@ -7,8 +7,12 @@
 #include "idl/dds/dds_endpoint.h"
 #include "operator_station/cmdgen/command_writer.h"
 #include "operator_station/supervisor/supervisor.h"
+#include "remote_workcell/app/workcell_runner.h"
 #include "tools/run/rig.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -22,9 +26,10 @@ extern char** environ;
 namespace teleprog::run {
 namespace {
 
-station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
-                              const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  const station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
+RunOutcome in_process(const RunOptions& o, const scenario::Scenario& scenario,
+                      const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
+  station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
+  if (o.max_recoveries) options.max_recoveries = *o.max_recoveries;
   std::optional<ui::UiRun> display;
   std::unique_ptr<station::Station> made;
   if (o.ui.enabled) {
@@ -37,6 +42,7 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.jump_idle = o.jump_idle;
   rig_options.paced = o.ui.enabled;  // a person works at wall-clock time
   rig_options.link_stats_period_s = o.ui.enabled ? 1.0 : 0.0;  // as the link emulator's default
   if (!o.commands_out.empty()) {
@@ -52,7 +58,12 @@ station::RunReport in_process(const RunOptions& o, const scenario::Scenario& sce
     display->station->conclude(rig.now_s());
     display->server->flush(2.0);
   }
-  return rig.report();
+  RunOutcome outcome;
+  outcome.report = rig.report();
+  outcome.motions = count_motions(station->commands());
+  outcome.faults_injected = rig.workcell().faults().injected();
+  outcome.jumped_steps = rig.jumped_steps();
+  return outcome;
 }
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -137,6 +148,24 @@ std::optional<std::string> program_path_of(const std::string& program, const sce
 
 }  // namespace
 
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands) {
+  MotionCounts m;
+  double total_s = 0;
+  std::uint64_t timed = 0;
+  for (const auto& c : commands) {
+    if (!supervisor::is_elementary_motion(c.command.op)) continue;
+    const bool failed = c.state == supervisor::CommandState::kFailed;
+    if (failed) ++m.failed;
+    if (c.state == supervisor::CommandState::kDone) ++m.done;
+    if ((failed || c.state == supervisor::CommandState::kDone) && c.started_s >= 0 && c.finished_s >= c.started_s) {
+      total_s += c.finished_s - c.started_s;
+      ++timed;
+    }
+  }
+  m.mean_s = timed > 0 ? total_s / static_cast<double>(timed) : 0.0;
+  return m;
+}
+
 RunInputs load_run_inputs(const std::string& scenario, const std::string& program) {
   RunInputs in;
   in.scenario_path = runtime::find_project_file(scenario);
@@ -168,7 +197,20 @@ RunInputs inputs_of(const RunOptions& o) {
   return in;
 }
 
-station::RunReport run_scenario(const RunOptions& o) {
+/// The link of a run: the profile, its delay replaced by --delay when given.
+link::LinkProfile profile_of(const RunOptions& o, const std::string& link_path) {
+  link::LinkProfile profile = link::load_profile(link_path);
+  if (!o.delay_s) return profile;
+  if (!(*o.delay_s >= 0) || !std::isfinite(*o.delay_s)) {
+    throw std::invalid_argument("the one-way delay must be finite and >= 0 s, got " + std::to_string(*o.delay_s));
+  }
+  if (o.mode != "in-process") throw std::invalid_argument("a replaced delay needs the in-process mode (or a profile with that delay)");
+  profile.uplink.delay_s = profile.downlink.delay_s = *o.delay_s;
+  profile.name += fmt::format(" @ tau {:g} s", *o.delay_s);
+  return profile;
+}
+
+void check_modes(const RunOptions& o) {
   if (o.mode != "in-process" && o.mode != "distributed") {
     throw std::invalid_argument("unknown mode '" + o.mode + "' (expected distributed or in-process)");
   }
@@ -176,14 +218,29 @@ station::RunReport run_scenario(const RunOptions& o) {
   if (!o.security_dir.empty() && o.mode != "distributed") {
     throw std::invalid_argument("--security secures the DDS traffic of --mode distributed; an in-process run has none");
   }
+  if (o.faults && o.mode != "in-process") {
+    throw std::invalid_argument("injected errors can be set only in-process (else in the scenario's workcell.faults)");
+  }
   ui::check_flags_without_ui(o.ui);
+}
+
+station::RunReport run_scenario(const RunOptions& o) { return run_scenario_outcome(o).report; }
+
+RunOutcome run_scenario_outcome(const RunOptions& o) {
+  check_modes(o);
   const std::string link_path = runtime::find_project_file(o.link);
-  const auto profile = link::load_profile(link_path);
-  const RunInputs in = inputs_of(o);
+  const link::LinkProfile profile = profile_of(o, link_path);
+  RunInputs in = inputs_of(o);
+  if (o.faults) in.scenario.workcell.faults = *o.faults;
   RunOptions resolved = o;
   resolved.scenario = in.scenario_path;
-  station::RunReport report = o.mode == "in-process" ? in_process(resolved, in.scenario, in.program, profile)
-                                                     : distributed(resolved, in.program_path.value_or(""), link_path, profile);
+  RunOutcome outcome;
+  if (o.mode == "in-process") {
+    outcome = in_process(resolved, in.scenario, in.program, profile);
+  } else {
+    outcome.report = distributed(resolved, in.program_path.value_or(""), link_path, profile);
+  }
+  station::RunReport& report = outcome.report;
   report.scenario = o.scenario;
   report.program = in.program_path ? *in.program_path : "(live: plan of " + in.scenario_path + ")";
   if (o.ui.enabled && ui::operator_for(in.scenario, o.ui.operator_kind) == ui::OperatorKind::kHuman) {
@@ -194,7 +251,7 @@ station::RunReport run_scenario(const RunOptions& o) {
   report.mode = o.mode;
   report.seed = o.seed;
   report.one_way_delay_s = profile.uplink.delay_s;
-  return report;
+  return outcome;
 }
 
 }  // namespace teleprog::run

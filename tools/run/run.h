@@ -13,10 +13,11 @@
 #include "operator_station/app/report.h"
 #include "operator_station/ui/ui_run.h"
 
+#include <cstdint>
 #include <functional>
-
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace teleprog::run {
 
@@ -25,11 +26,19 @@ struct RunOptions {
   std::string program;      ///< a teleprogram (default: the scenario's `program:`; none and a
                             ///< `plan:` in the scenario: a live session)
   std::string link;         ///< link profile YAML
+  /// Replaces the profile's one-way delay, both ways (the delay sweeps: "earth_moon @ tau 5 s").
+  std::optional<double> delay_s;
   std::string policy = "teleprogramming";
   std::string mode = "in-process";
   std::uint64_t seed = 1;
   std::string commands_out;
   double max_time_s = 900;  ///< mission-time limit
+  /// Remote errors a live session recovers before it gives up (default: the session's).
+  std::optional<int> max_recoveries;
+  /// In-process: jump the clock over idle time (RigOptions::jump_idle).
+  bool jump_idle = false;
+  /// In-process: replaces the scenario's injected errors (workcell.faults).
+  std::optional<scenario::FaultParams> faults;
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
   std::string security_dir; ///< distributed: DDS Security credentials for all three ("" : none)
@@ -63,7 +72,29 @@ RunInputs load_run_inputs(const std::string& scenario, const std::string& progra
 /// @throws as load_run_inputs.
 std::optional<scenario::Scenario> check_scenario_file(const std::string& scenario);
 
-/// @throws as load_run_inputs, or for a bad link profile, policy or mode.
+/// The elementary motions (supervisor::is_elementary_motion: the seed's §2.2 "elementary task
+/// commands") of a run, from the station's tracked commands.
+struct MotionCounts {
+  std::uint64_t done = 0;     ///< confirmed done
+  std::uint64_t failed = 0;   ///< failed at the remote (each one an error)
+  /// Mean start-to-end time of the executed ones (done or failed) whose start came back [s]: the
+  /// seed's t, "the time an elementary command takes to execute" (an injected guard-not-met
+  /// failure runs its motion to the end).
+  double mean_s = 0;
+};
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands);
+
+/// A run's report and what the experiments measure beyond it (in-process only).
+struct RunOutcome {
+  station::RunReport report;
+  MotionCounts motions;
+  std::uint64_t faults_injected = 0;  ///< errors the workcell's fault injector made
+  std::int64_t jumped_steps = 0;      ///< physics steps jumped over (RunOptions::jump_idle)
+};
+
+/// @throws as load_run_inputs, or for a bad link profile, delay, policy or mode.
 station::RunReport run_scenario(const RunOptions& options);
+/// The same, with the outcome's figures (distributed runs fill in only the report).
+RunOutcome run_scenario_outcome(const RunOptions& options);
 
 }  // namespace teleprog::run

@@ -1,6 +1,7 @@
-// teleprog run --scenario S --link PROFILE [--program P.tp] [--policy teleprogramming|move-and-wait]
+// teleprog run --scenario S --link PROFILE [--delay TAU] [--program P.tp] [--policy teleprogramming|move-and-wait]
 //              [--mode distributed|in-process] [--seed N] [--report R.json] [--commands-out C.txt]
-//              [--log-level debug] [--security DIR] [--ui [--ui-port N] [--ui-address A] [--ui-token T]
+//              [--max-recoveries N] [--fault-probability P [--fault-seed N]] [--jump-idle] [--log-level debug]
+//              [--security DIR] [--ui [--ui-port N] [--ui-address A] [--ui-token T]
 //              [--operator auto|human|scripted] [--input browser|spacemouse]]
 #include "common/log/log.h"
 #include "common/runtime/cli.h"
@@ -17,6 +18,8 @@ namespace {
 
 struct RunArgs {
   teleprog::run::RunOptions options;
+  std::optional<double> fault_probability;
+  std::uint64_t fault_seed = 1;
   std::string report;
   std::string log_level = "info";
 };
@@ -28,6 +31,8 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--scenario", args->options.scenario, "Scenario YAML")->required();
   run->add_option("--link", args->options.link, "Link profile YAML")->required();
   run->add_option("--program", args->options.program, "Teleprogram (default: the scenario's program:)");
+  run->add_option("--delay", args->options.delay_s, "In-process: replace the link's one-way delay, both ways [s]")
+      ->check(teleprog::runtime::non_negative_number());
   run->add_option("--policy", args->options.policy, "teleprogramming or move-and-wait")
       ->check(CLI::IsMember({"teleprogramming", "move-and-wait"}));
   run->add_option("--mode", args->options.mode, "in-process (simulated clock) or distributed")
@@ -38,6 +43,16 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
       ->check(teleprog::runtime::positive_number());
+  run->add_option("--max-recoveries", args->options.max_recoveries,
+                  "Remote errors a live session recovers before it gives up (default 3)")
+      ->check(teleprog::runtime::non_negative_integer());
+  run->add_option("--fault-probability", args->fault_probability,
+                  "In-process: inject an error into each motion with this probability (replaces workcell.faults)")
+      ->check(teleprog::runtime::finite_number() & CLI::Range(0.0, 1.0));
+  run->add_option("--fault-seed", args->fault_seed, "Seed of the injected errors")
+      ->check(teleprog::runtime::non_negative_integer());
+  run->add_flag("--jump-idle", args->options.jump_idle,
+                "In-process: jump the simulated clock over idle time (docs/experiments.md)");
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,
@@ -55,6 +70,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       std::printf("the station's display: open %s in a browser\n", url.c_str());
       std::fflush(stdout);
     };
+    if (args->fault_probability) {
+      args->options.faults = teleprog::scenario::FaultParams{};
+      args->options.faults->probability = *args->fault_probability;
+      args->options.faults->seed = args->fault_seed;
+    }
     const auto report = teleprog::run::run_scenario(args->options);
     std::fputs(teleprog::station::summary_text(report).c_str(), stdout);
     if (!args->report.empty()) {
