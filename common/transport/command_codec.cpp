@@ -1,5 +1,7 @@
 #include "common/transport/command_codec.h"
 
+#include "common/transport/detail/byte_codec.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,73 +22,49 @@ const std::vector<std::string> kDictionary = {
     "cp1", "cp2", "cp3", "n1", "n2", "n3"};
 
 constexpr std::uint64_t kSelectionCodes = 126;  // P/F lists of 1..6 entries: 2 + 4 + ... + 64
-std::uint64_t first_selection_code() { return kDictionary.size() + 1; }
-std::uint64_t first_literal_code() { return first_selection_code() + kSelectionCodes; }
+const detail::Dictionary kWords{kDictionary, kSelectionCodes};
 
-constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
-                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14};
-constexpr std::uint64_t kRawNumber = 15;
+// "P,F,F" -> its selection code (n = 3, mask = 0b110), counted from the first extra code;
+// nullopt for anything else.
+std::optional<std::uint64_t> selection_code(const std::string& s) {
+  if (s.size() % 2 == 0 || s.size() > 11) return std::nullopt;
+  const std::size_t n = (s.size() + 1) / 2;
+  std::uint64_t mask = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = s[2 * i];
+    if (c != 'P' && c != 'F') return std::nullopt;
+    if (i + 1 < n && s[2 * i + 1] != ',') return std::nullopt;
+    if (c == 'F') mask |= std::uint64_t{1} << i;
+  }
+  return (std::uint64_t{1} << n) - 2 + mask;
+}
+
+std::string selection_list(std::uint64_t selection) {
+  const std::uint64_t code = selection + 2;  // = 2^n + mask, 2 <= code < 128
+  std::size_t n = 0;
+  while ((std::uint64_t{2} << n) <= code) ++n;  // n = floor(log2(code))
+  const std::uint64_t mask = code - (std::uint64_t{1} << n);
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) s += ',';
+    s += (mask >> i & 1) ? 'F' : 'P';
+  }
+  return s;
+}
 
 // ---- writing ----
 
-class Writer {
+class Writer : public detail::ByteWriter {
  public:
-  void byte(std::uint8_t b) { out_.push_back(b); }
-  void varint(std::uint64_t v) {
-    while (v >= 0x80) {
-      out_.push_back(static_cast<std::uint8_t>(v | 0x80));
-      v >>= 7;
-    }
-    out_.push_back(static_cast<std::uint8_t>(v));
-  }
-  void number(double v) {
-    // The first decimal exponent at which m / 10^e reproduces v bit for bit; -0 and
-    // non-finite values go raw.
-    if (std::isfinite(v) && !(v == 0.0 && std::signbit(v))) {
-      for (std::uint64_t e = 0; e < kRawNumber; ++e) {
-        const double scaled = v * kPow10[e];
-        if (std::fabs(scaled) >= 9.0e15) break;
-        const double m = std::round(scaled);
-        if (m / kPow10[e] != v) continue;
-        const auto mi = static_cast<std::int64_t>(m);
-        const std::uint64_t zigzag =
-            (static_cast<std::uint64_t>(mi) << 1) ^ static_cast<std::uint64_t>(mi >> 63);
-        varint(zigzag << 4 | e);
-        return;
-      }
-    }
-    varint(kRawNumber);
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof bits);
-    for (int i = 0; i < 8; ++i) byte(static_cast<std::uint8_t>(bits >> (8 * i)));
-  }
   void string(const std::string& s) {
-    if (s.empty()) return varint(0);
-    for (std::size_t i = 0; i < kDictionary.size(); ++i) {
-      if (kDictionary[i] == s) return varint(i + 1);
+    if (!s.empty()) {
+      for (const auto& word : kDictionary) {
+        if (word == s) return detail::ByteWriter::string(s, kWords);
+      }
+      if (const auto code = selection_code(s)) return varint(kWords.first_extra_code() + *code);
     }
-    if (const auto code = selection_code(s)) return varint(*code);
-    varint(first_literal_code() + s.size());
-    out_.insert(out_.end(), s.begin(), s.end());
+    detail::ByteWriter::string(s, kWords);
   }
-  std::vector<std::uint8_t> take() { return std::move(out_); }
-
- private:
-  // "P,F,F" -> a code for (n = 3, mask = 0b110); nullopt for anything else.
-  static std::optional<std::uint64_t> selection_code(const std::string& s) {
-    if (s.size() % 2 == 0 || s.size() > 11) return std::nullopt;
-    const std::size_t n = (s.size() + 1) / 2;
-    std::uint64_t mask = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const char c = s[2 * i];
-      if (c != 'P' && c != 'F') return std::nullopt;
-      if (i + 1 < n && s[2 * i + 1] != ',') return std::nullopt;
-      if (c == 'F') mask |= std::uint64_t{1} << i;
-    }
-    return first_selection_code() + (std::uint64_t{1} << n) - 2 + mask;
-  }
-
-  std::vector<std::uint8_t> out_;
 };
 
 void write_count_nibble(std::uint64_t count, std::uint8_t& nibble, std::vector<std::uint64_t>& extra) {
@@ -132,94 +110,15 @@ void write_command(Writer& w, const WireCommand& c, bool explicit_seq) {
 
 // ---- reading ----
 
-class Reader {
+class Reader : public detail::ByteReader {
  public:
-  explicit Reader(const std::vector<std::uint8_t>& bytes) : in_(bytes) {}
-
-  bool failed() const { return !error_.empty(); }
-  const std::string& error() const { return error_; }
-  bool at_end() const { return pos_ == in_.size(); }
-  std::size_t pos() const { return pos_; }
-
-  bool fail(const std::string& what) {
-    if (error_.empty()) error_ = "byte " + std::to_string(pos_) + ": " + what;
-    return false;
-  }
-  bool byte(std::uint8_t& b, const char* what) {
-    if (pos_ >= in_.size()) return fail(std::string("truncated ") + what);
-    b = in_[pos_++];
-    return true;
-  }
-  bool varint(std::uint64_t& v, const char* what) {
-    v = 0;
-    for (int shift = 0; shift < 64; shift += 7) {
-      std::uint8_t b = 0;
-      if (!byte(b, what)) return false;
-      v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
-      if ((b & 0x80) == 0) return true;
-    }
-    return fail(std::string("over-long varint in ") + what);
-  }
-  bool number(double& v) {
-    std::uint64_t code = 0;
-    if (!varint(code, "number")) return false;
-    const std::uint64_t e = code & 0xf;
-    if (e == kRawNumber) {
-      if (code != kRawNumber) return fail("malformed raw number tag");
-      std::uint64_t bits = 0;
-      for (int i = 0; i < 8; ++i) {
-        std::uint8_t b = 0;
-        if (!byte(b, "number")) return false;
-        bits |= static_cast<std::uint64_t>(b) << (8 * i);
-      }
-      std::memcpy(&v, &bits, sizeof v);
-      return true;
-    }
-    const std::uint64_t zigzag = code >> 4;
-    const auto m = static_cast<std::int64_t>(zigzag >> 1) ^ -static_cast<std::int64_t>(zigzag & 1);
-    v = static_cast<double>(m) / kPow10[e];
-    return true;
-  }
+  using detail::ByteReader::ByteReader;
   bool string(std::string& s) {
-    std::uint64_t v = 0;
-    if (!varint(v, "string")) return false;
-    s.clear();
-    if (v == 0) return true;
-    if (v <= kDictionary.size()) {
-      s = kDictionary[v - 1];
-      return true;
-    }
-    if (v < first_literal_code()) {
-      std::uint64_t code = v - first_selection_code() + 2;  // = 2^n + mask, 2 <= code < 128
-      std::size_t n = 0;
-      while ((std::uint64_t{2} << n) <= code) ++n;  // n = floor(log2(code))
-      const std::uint64_t mask = code - (std::uint64_t{1} << n);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i > 0) s += ',';
-        s += (mask >> i & 1) ? 'F' : 'P';
-      }
-      return true;
-    }
-    const std::uint64_t length = v - first_literal_code();
-    if (length > in_.size() - pos_) return fail("string of " + std::to_string(length) +
-                                                " bytes runs past the end");
-    s.assign(reinterpret_cast<const char*>(in_.data() + pos_), length);
-    pos_ += length;
+    std::optional<std::uint64_t> selection;
+    if (!detail::ByteReader::string(s, kWords, &selection)) return false;
+    if (selection) s = selection_list(*selection);
     return true;
   }
-  bool count(std::uint8_t nibble, std::uint64_t& n, std::uint64_t bound, const char* what) {
-    n = nibble;
-    if (nibble == 15 && !varint(n, what)) return false;
-    if (n > bound) {
-      return fail(std::to_string(n) + " " + what + " exceed the IDL bound of " + std::to_string(bound));
-    }
-    return true;
-  }
-
- private:
-  const std::vector<std::uint8_t>& in_;
-  std::size_t pos_ = 0;
-  std::string error_;
 };
 
 bool read_arg(Reader& r, CommandArg& a) {

@@ -316,4 +316,8 @@ std::size_t link_frame_size(const Message& message) {
   return serialized_size(message);
 }
 
+std::size_t link_frame_bytes(const Message& message, transport::FrameFormat format) {
+  return format == transport::FrameFormat::kCompact ? transport::compact_frame_size(message) : link_frame_size(message);
+}
+
 }  // namespace teleprog::dds

@@ -1,6 +1,7 @@
 #pragma once
 // Fast DDS adapter of transport::Endpoint. Fast DDS headers stay in the .cpp (pimpl).
 
+#include "common/transport/link_frame.h"
 #include "common/transport/transport.h"
 
 #include <functional>
@@ -64,5 +65,8 @@ std::size_t serialized_size(const transport::Message& message);
 /// as uplink bytes (SupervisorConfig::wire_size).
 /// @throws std::invalid_argument when a stream does not fit a frame (transport::pack_for_link).
 std::size_t link_frame_size(const transport::Message& message);
+/// The bytes of the message's frame in `format`: link_frame_size for kFull, the compact frame's
+/// bytes (transport::compact_frame_size) for kCompact.
+std::size_t link_frame_bytes(const transport::Message& message, transport::FrameFormat format);
 
 }  // namespace teleprog::dds

@@ -23,8 +23,8 @@ bool Emulator::offer(const transport::Message& message) {
   const transport::Topic topic = transport::topic_of(message);
   const Direction direction = transport::direction_of(topic);
   if (direction == Direction::kLocal) return false;
-  transport::LinkFrame frame = transport::to_link_frame(message);
-  const std::size_t bytes = size_(message);
+  transport::LinkFrame frame = transport::to_link_frame(message, link::link_frame_format(link_.profile(), direction));
+  const std::size_t bytes = link::frame_bytes(frame, message, size_);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const double now_s = now_locked();

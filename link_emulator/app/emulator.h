@@ -8,6 +8,7 @@
 #include "common/time/clock.h"
 #include "common/transport/link_frame.h"
 #include "link_emulator/link/channel.h"
+#include "link_emulator/link/gateway.h"
 #include "link_emulator/link/stats.h"
 
 #include <condition_variable>

@@ -27,15 +27,16 @@ std::vector<transport::Message> InMemoryLink::Side::take() {
 bool InMemoryLink::publish_from(transport::Direction outgoing, const transport::Message& message) {
   const transport::Topic topic = transport::topic_of(message);
   if (transport::direction_of(topic) != outgoing) return false;
+  const transport::FrameFormat format = link_frame_format(link_.profile(), outgoing);
   transport::LinkFrame frame;
   try {
-    frame = transport::to_link_frame(message);
+    frame = transport::to_link_frame(message, format);
   } catch (const std::invalid_argument&) {
     return false;  // refused locally: a stream beyond the codec's bounds never enters the link
   }
   update();
   const double now_s = clock_.now_s();
-  const std::size_t bytes = size_(message);
+  const std::size_t bytes = frame_bytes(frame, message, size_);
   const std::uint64_t id = next_id_++;
 
   MessageRecord record;

@@ -10,6 +10,7 @@
 #include "common/transport/messages.h"
 #include "common/transport/transport.h"
 #include "link_emulator/link/channel.h"
+#include "link_emulator/link/gateway.h"
 #include "common/link_profile/link_profile.h"
 #include "link_emulator/link/stats.h"
 

@@ -75,18 +75,37 @@ TEST(InMemoryLink, WorkcellTakesTheStationsCommandStreamExactlyOneDelayLater) {
 TEST(InMemoryLink, InjectedSizeFunctionSetsTheSerialisationTime) {
   time::SimulatedClock clock;
   LinkProfile profile = delay_profile(0.5);
-  profile.uplink.bandwidth_bps = 8000;
+  profile.uplink.bandwidth_bps = 80000;  // fast enough for full frames (kCompactFramingMaxBps)
   profile.uplink.framing_overhead_bytes = 100;
-  InMemoryLink link(profile, 1, clock, [](const Message&) { return std::size_t{900}; });
+  InMemoryLink link(profile, 1, clock, [](const Message&) { return std::size_t{9900}; });
   ASSERT_TRUE(link.station().publish(stream(1)));
-  // (900 + 100) bytes * 8 / 8000 bit/s = 1 s on the wire, then 0.5 s of delay.
+  // (9900 + 100) bytes * 8 / 80000 bit/s = 1 s on the wire, then 0.5 s of delay.
   ASSERT_TRUE(link.next_delivery_time().has_value());
   EXPECT_EQ(*link.next_delivery_time(), 1.5);
   clock.advance_to(1.4999);
   EXPECT_TRUE(link.workcell().take().empty());
   clock.advance_to(1.5);
   EXPECT_EQ(link.workcell().take().size(), 1u);
-  EXPECT_EQ(link.records()[0].bytes, 900u);
+  EXPECT_EQ(link.records()[0].bytes, 9900u);
+}
+
+TEST(InMemoryLink, ASlowDirectionCarriesCompactFramesAndChargesTheirBytes) {
+  time::SimulatedClock clock;
+  LinkProfile profile = delay_profile(0.5);
+  profile.uplink.bandwidth_bps = 80;  // an acoustic modem: compact frames
+  InMemoryLink link(profile, 1, clock, [](const Message&) { return std::size_t{9900}; });
+  const CommandStream s = stream(1);
+  ASSERT_TRUE(link.station().publish(s));
+  const std::size_t bytes = transport::compact_frame_size(Message{s});
+  EXPECT_EQ(link.records()[0].bytes, bytes) << "not the full frame's size";
+  EXPECT_LT(bytes, 40u);
+  clock.advance_to(8.0 * static_cast<double>(bytes) / 80 + 0.5);
+  const auto got = link.workcell().take();
+  ASSERT_EQ(got.size(), 1u);
+  const auto& r = std::get<CommandStream>(got[0]);
+  EXPECT_EQ(r.header.source, "station") << "named from the direction: no source string crossed";
+  EXPECT_EQ(r.commands.size(), s.commands.size());
+  EXPECT_EQ(r.first_seq, s.first_seq);
 }
 
 TEST(InMemoryLink, DownlinkCarriesWorkcellMessagesToTheStation) {
