@@ -6,8 +6,21 @@
 
 namespace teleprog::station {
 
+namespace {
+
+transport::SenderConfig sender_config(const LinkCheckConfig& c) {
+  transport::CommandSender fixed(c.retransmit_timeout_s);  // validates the timeout
+  transport::SenderConfig s;
+  s.rtt.initial_rto_s = c.retransmit_timeout_s;
+  s.rtt.max_rto_s = std::max(s.rtt.max_rto_s, c.retransmit_timeout_s);
+  s.link = c.uplink;
+  return s;
+}
+
+}  // namespace
+
 LinkCheck::LinkCheck(LinkCheckConfig config)
-    : config_(config), sender_(config.retransmit_timeout_s) {
+    : config_(config), sender_(sender_config(config)) {
   if (config.pings < 1) throw std::invalid_argument("pings must be >= 1, got " + std::to_string(config.pings));
   if (!(config.period_s > 0)) {
     throw std::invalid_argument("ping period must be > 0 s, got " + std::to_string(config.period_s));
@@ -29,7 +42,7 @@ std::vector<transport::Message> LinkCheck::step(double now_s) {
     index.scalars.push_back({static_cast<double>(sent_ + 1), ""});
     ping.args.push_back(index);
     stream.commands.push_back(ping);
-    sender_.on_sent(stream, now_s);
+    sender_.on_sent(stream, transport::estimate_wire_size(stream), now_s);
     out.emplace_back(stream);
     ++sent_;
     next_ping_s_ = (next_ping_s_ < 0 ? now_s : next_ping_s_) + config_.period_s;
@@ -43,7 +56,7 @@ std::vector<transport::Message> LinkCheck::step(double now_s) {
 
 void LinkCheck::on_message(const transport::Message& message, double now_s) {
   if (const auto* status = std::get_if<transport::CommandStatus>(&message)) {
-    sender_.on_ack(status->ack_seq);
+    sender_.on_ack(status->ack_seq, now_s);
     if (status->state == transport::CommandStatus::State::kDone && status->termination == "pong" &&
         !answered_[status->seq]) {
       answered_[status->seq] = true;

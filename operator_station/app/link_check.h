@@ -15,7 +15,8 @@ namespace teleprog::station {
 struct LinkCheckConfig {
   int pings = 5;                       ///< number of Ping commands, one stream each
   double period_s = 1.0;               ///< time between pings
-  double retransmit_timeout_s = 10.0;  ///< resend an unacknowledged stream after this
+  double retransmit_timeout_s = 10.0;  ///< resend an unacknowledged stream after this (first timeout)
+  transport::LinkRate uplink;          ///< the uplink's rate and framing (default: unlimited)
 };
 
 class LinkCheck {

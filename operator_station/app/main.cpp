@@ -131,13 +131,15 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
     if (!commands) throw std::runtime_error("cannot write '" + s.commands_out + "'");
   }
   std::uint64_t downlink_bytes = 0;
+  const auto downlink_format = in.link ? tp::transport::frame_format_for(in.link->downlink.bandwidth_bps)
+                                       : tp::transport::FrameFormat::kFull;
   std::optional<tp::transport::WorkcellState> last_state;
   const double start_s = clock.now_s();
   while (!tp::runtime::should_stop(s.process, start_s, clock.now_s()) && !station.done()) {
     for (const auto& message : endpoint.take()) {
       arrivals.record(message, clock.now_s());
       if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
-        downlink_bytes += tp::dds::link_frame_size(message);
+        downlink_bytes += tp::dds::link_frame_bytes(message, downlink_format);
       }
       if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
       if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {

@@ -1,5 +1,7 @@
 #include "operator_station/app/station_driver.h"
 
+#include "common/transport/link_frame.h"
+
 #include "common/scenario/scenario.h"
 #include "operator_station/master/loop_config.h"
 #include "operator_station/operator/plan.h"
@@ -101,6 +103,14 @@ std::unique_ptr<Station> scripted_station(const scenario::Scenario& s, const Sta
 
 }  // namespace
 
+namespace {
+
+/// A compact answer to an environment request for a scene of about eight objects (a name and a
+/// pose each); bounds the wait for it on a slow downlink [bytes].
+constexpr std::size_t kEnvironmentAnswerBytes = 8 * 72;
+
+}  // namespace
+
 StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
                            std::function<std::size_t(const transport::Message&)> wire_size) {
   StationOptions o;
@@ -108,9 +118,18 @@ StationOptions options_for(const std::string& policy, const std::optional<link::
   if (link) {
     const double round_trip_s = link->uplink.delay_s + link->downlink.delay_s;
     o.supervisor.retransmit_timeout_s = supervisor::retransmit_timeout_for(round_trip_s);
-    o.environment_timeout_s = o.supervisor.retransmit_timeout_s;
+    o.supervisor.uplink = {link->uplink.bandwidth_bps, link->uplink.framing_overhead_bytes};
+    // The answer to an environment request is the largest message the recovery waits for: its
+    // serialisation on the downlink counts on top of the round trip.
+    const transport::LinkRate downlink{link->downlink.bandwidth_bps, link->downlink.framing_overhead_bytes};
+    o.environment_timeout_s = o.supervisor.retransmit_timeout_s + downlink.serialisation_s(kEnvironmentAnswerBytes);
   }
-  o.supervisor.wire_size = std::move(wire_size);
+  // On a slow uplink the gateway sends compact frames: count what it charges.
+  if (link && transport::frame_format_for(link->uplink.bandwidth_bps) == transport::FrameFormat::kCompact) {
+    o.supervisor.wire_size = &transport::compact_frame_size;
+  } else {
+    o.supervisor.wire_size = std::move(wire_size);
+  }
   return o;
 }
 

@@ -37,7 +37,8 @@ struct StationOptions {
 };
 
 /// The options for a run with `policy` ("teleprogramming" or "move-and-wait") over `link` (none:
-/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count).
+/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count of a full
+/// frame; a slow uplink's compact frames are counted as the gateway charges them).
 /// @throws std::invalid_argument naming an unknown policy.
 StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
                            std::function<std::size_t(const transport::Message&)> wire_size);

@@ -42,13 +42,7 @@ bool is_final(CommandState state) {
          state == CommandState::kDropped;
 }
 
-double retransmit_timeout_for(double round_trip_s) {
-  if (!(round_trip_s >= 0) || !std::isfinite(round_trip_s)) {
-    throw std::invalid_argument("retransmit_timeout_for: round trip must be finite and >= 0, got " +
-                                std::to_string(round_trip_s));
-  }
-  return 2.0 * round_trip_s + 2.0;
-}
+double retransmit_timeout_for(double round_trip_s) { return transport::initial_retransmit_timeout_s(round_trip_s); }
 
 bool is_elementary_motion(lang::Op op) {
   switch (op) {
@@ -62,8 +56,24 @@ bool is_elementary_motion(lang::Op op) {
   }
 }
 
+namespace {
+
+transport::SenderConfig sender_config(const SupervisorConfig& c) {
+  if (!(c.retransmit_timeout_s > 0) || !std::isfinite(c.retransmit_timeout_s)) {
+    throw std::invalid_argument("SupervisorConfig.retransmit_timeout_s: must be finite and > 0, got " +
+                                std::to_string(c.retransmit_timeout_s));
+  }
+  transport::SenderConfig s;
+  s.rtt.initial_rto_s = c.retransmit_timeout_s;
+  s.rtt.max_rto_s = std::max(s.rtt.max_rto_s, c.retransmit_timeout_s);
+  s.link = c.uplink;
+  return s;
+}
+
+}  // namespace
+
 Supervisor::Supervisor(SupervisorConfig config)
-    : config_(std::move(config)), sender_(config_.retransmit_timeout_s) {
+    : config_(std::move(config)), sender_(sender_config(config_)) {
   if (!config_.wire_size) config_.wire_size = &transport::estimate_wire_size;
 }
 
@@ -94,16 +104,12 @@ const TrackedCommand* Supervisor::find(std::uint64_t seq) const {
   return const_cast<Supervisor*>(this)->find_mutable(seq);
 }
 
-transport::CommandStream Supervisor::make_message(std::size_t first, std::size_t count, double now_s) {
+transport::CommandStream Supervisor::make_message(std::size_t first, std::size_t count, double now_s) const {
   transport::CommandStream message;
-  message.header = {config_.source, next_message_seq_++, now_s};
+  message.header = {config_.source, next_message_seq_, now_s};
   message.stream_id = commands_[first].stream_id;
   message.first_seq = commands_[first].seq;
-  for (std::size_t i = first; i < first + count; ++i) {
-    message.commands.push_back(lang::to_wire(commands_[i].command));
-    commands_[i].state = CommandState::kSent;
-    commands_[i].sent_s = now_s;
-  }
+  for (std::size_t i = first; i < first + count; ++i) message.commands.push_back(lang::to_wire(commands_[i].command));
   // A stream closes with its last command; move-and-wait sends a stream piecewise.
   const std::size_t last = first + count - 1;
   message.closes_stream =
@@ -111,13 +117,41 @@ transport::CommandStream Supervisor::make_message(std::size_t first, std::size_t
   return message;
 }
 
-void Supervisor::count_uplink(const transport::Message& message) {
-  stats_.uplink_bytes += config_.wire_size(message);
+std::size_t Supervisor::count_uplink(const transport::Message& message) {
+  const std::size_t bytes = config_.wire_size(message);
+  stats_.uplink_bytes += bytes;
+  return bytes;
+}
+
+std::size_t Supervisor::message_count(std::size_t first) const {
+  // One message: up to the end of the stream (teleprogramming) or up to and including the next
+  // elementary motion (move-and-wait), at most kMaxCommandsPerMessage commands.
+  std::size_t count = 0;
+  const std::uint64_t stream_id = commands_[first].stream_id;
+  while (first + count < commands_.size() && count < transport::kMaxCommandsPerMessage &&
+         commands_[first + count].stream_id == stream_id) {
+    ++count;
+    if (config_.policy == Policy::kMoveAndWait && is_elementary_motion(commands_[first + count - 1].command.op)) break;
+  }
+  return count;
+}
+
+void Supervisor::commit_sent(transport::CommandStream& message, std::size_t count, std::size_t bytes, double now_s) {
+  ++next_message_seq_;
+  for (std::size_t i = next_unsent_; i < next_unsent_ + count; ++i) {
+    commands_[i].state = CommandState::kSent;
+    commands_[i].sent_s = now_s;
+  }
+  sender_.on_sent(message, bytes, now_s);
+  stats_.commands_sent += count;
+  ++stats_.streams_sent;
+  stats_.uplink_bytes += bytes;
+  stats_.stream_bytes += bytes;
+  next_unsent_ += count;
 }
 
 std::vector<transport::Message> Supervisor::send_next(double now_s) {
   std::vector<transport::Message> out;
-  constexpr std::size_t kMaxPerMessage = transport::kMaxCommandsPerMessage;
   while (next_unsent_ < commands_.size()) {
     if (config_.policy == Policy::kMoveAndWait) {
       // Wait until every command sent so far has its result.
@@ -125,25 +159,12 @@ std::vector<transport::Message> Supervisor::send_next(double now_s) {
         if (!is_final(commands_[i].state)) return out;
       }
     }
-    // One message: up to the end of the stream (teleprogramming) or up to and including the next
-    // elementary motion (move-and-wait), at most kMaxPerMessage commands.
-    std::size_t count = 0;
-    const std::uint64_t stream_id = commands_[next_unsent_].stream_id;
-    while (next_unsent_ + count < commands_.size() && count < kMaxPerMessage &&
-           commands_[next_unsent_ + count].stream_id == stream_id) {
-      ++count;
-      if (config_.policy == Policy::kMoveAndWait &&
-          is_elementary_motion(commands_[next_unsent_ + count - 1].command.op)) {
-        break;
-      }
-    }
+    const std::size_t count = message_count(next_unsent_);
     auto message = make_message(next_unsent_, count, now_s);
-    sender_.on_sent(message, now_s);
-    stats_.commands_sent += count;
-    ++stats_.streams_sent;
-    next_unsent_ += count;
+    const std::size_t bytes = config_.wire_size(message);
+    if (!sender_.admits(bytes, now_s)) return out;  // the window: it waits here, not at the link
+    commit_sent(message, count, bytes, now_s);
     out.emplace_back(std::move(message));
-    count_uplink(out.back());
     if (config_.policy == Policy::kMoveAndWait) return out;
   }
   return out;
@@ -151,11 +172,16 @@ std::vector<transport::Message> Supervisor::send_next(double now_s) {
 
 std::vector<transport::Message> Supervisor::step(double now_s) {
   std::vector<transport::Message> out;
-  if (!halted_ && !aborted_) out = send_next(now_s);
-  for (auto& resend : sender_.due_for_retransmission(now_s)) {
-    resend.header = {config_.source, next_message_seq_++, now_s};
-    out.emplace_back(std::move(resend));
+  for (auto& c : pending_controls_) out.emplace_back(std::move(c));
+  pending_controls_.clear();
+  // What was lost goes first: the workcell executes in order and waits for it.
+  while (auto resend = sender_.take_retransmission(now_s)) {
+    resend->header = {config_.source, next_message_seq_++, now_s};
+    out.emplace_back(std::move(*resend));
     count_uplink(out.back());
+  }
+  if (!halted_ && !aborted_) {
+    for (auto& m : send_next(now_s)) out.push_back(std::move(m));
   }
   stats_.retransmissions = sender_.retransmissions();
   return out;
@@ -207,7 +233,7 @@ void Supervisor::on_state(const transport::WorkcellState& state, double now_s) {
       }
     }
   }
-  sender_.on_ack(std::min(state.last_done_seq, sender_.next_seq() - 1));
+  sender_.on_ack(std::min(state.last_done_seq, sender_.next_seq() - 1), now_s);
   infer_failure(state, now_s);
 }
 
@@ -243,7 +269,12 @@ void Supervisor::on_message(const transport::Message& message, double now_s) {
   }
   const auto* status = std::get_if<CommandStatus>(&message);
   if (status == nullptr) return;
-  sender_.on_ack(status->ack_seq);
+  sender_.on_ack(status->ack_seq, now_s);
+  // "Accepted" beyond the cumulative acknowledgement: the workcell holds that message out of order.
+  if (status->state == CommandStatus::State::kAccepted && status->seq > status->ack_seq) {
+    sender_.on_received(status->seq, now_s);
+  }
+  resend_resume_if_lost(*status, now_s);
   TrackedCommand* c = find_mutable(status->seq);
   if (c == nullptr || is_final(c->state)) return;  // an ack-only status, or a late duplicate
   switch (status->state) {
@@ -300,8 +331,27 @@ transport::OperatorControl Supervisor::resume(double now_s) {
   control.header = {config_.source, next_message_seq_++, now_s};
   control.kind = transport::OperatorControl::Kind::kResume;
   control.seq = next_seq_;
-  count_uplink(control);
+  sender_.on_other_sent(count_uplink(control), now_s);
+  resume_ = control;
+  resume_resend_s_ = now_s + sender_.rto_s();
   return control;
+}
+
+void Supervisor::resend_resume_if_lost(const CommandStatus& status, double now_s) {
+  if (!resume_) return;
+  if (status.ack_seq >= resume_->seq) {
+    resume_.reset();  // the workcell resynchronised and delivers what follows the resume
+    return;
+  }
+  // A halted workcell holds what it receives and acknowledges a copy it already holds: a
+  // command sent after the resume, held, means the resume was lost (or overtaken).
+  const bool held_after_resume = status.state == CommandStatus::State::kAccepted && status.seq >= resume_->seq;
+  if (!held_after_resume || now_s < resume_resend_s_) return;
+  transport::OperatorControl again = *resume_;
+  again.header = {config_.source, next_message_seq_++, now_s};
+  sender_.on_other_sent(count_uplink(again), now_s);
+  resume_resend_s_ = now_s + sender_.rto_s();
+  pending_controls_.push_back(again);
 }
 
 transport::OperatorControl Supervisor::abort(double now_s) {
@@ -309,11 +359,12 @@ transport::OperatorControl Supervisor::abort(double now_s) {
   halted_ = true;
   drop_unfinished_after(0, nullptr);
   sender_.clear_pending();
+  resume_.reset();
   transport::OperatorControl control;
   control.header = {config_.source, next_message_seq_++, now_s};
   control.kind = transport::OperatorControl::Kind::kAbort;
   control.seq = next_seq_;
-  count_uplink(control);
+  sender_.on_other_sent(count_uplink(control), now_s);
   return control;
 }
 

@@ -66,10 +66,16 @@ struct RemoteError {
 
 struct SupervisorConfig {
   Policy policy = Policy::kTeleprogramming;
-  double retransmit_timeout_s = 10.0;  ///< resend after this long unacknowledged [s] (retransmit_timeout_for)
+  /// The first retransmit timeout, before a round trip was measured [s] (retransmit_timeout_for);
+  /// afterwards the timeout follows the measured round trips (transport/reliable.h).
+  double retransmit_timeout_s = 10.0;
   std::string source = "station";
-  /// Wire size of a message (for the uplink byte count); defaults to the transport estimate.
+  /// Wire size of a message (for the uplink byte count, the pacing and the send window); defaults
+  /// to the transport estimate.
   std::function<std::size_t(const transport::Message&)> wire_size;
+  /// The uplink's rate and framing (the profile's): streams are paced to it and their timeouts
+  /// count from when they leave its transmitter. Default: unlimited.
+  transport::LinkRate uplink;
 };
 
 struct SupervisorStats {
@@ -81,6 +87,7 @@ struct SupervisorStats {
   std::uint64_t retransmissions = 0;
   std::uint64_t statuses_inferred = 0; ///< done commands learned from WorkcellState (status lost)
   std::uint64_t uplink_bytes = 0;      ///< every stream and control message sent, resends too
+  std::uint64_t stream_bytes = 0;      ///< the distinct stream messages' bytes (resends excluded)
   double mean_command_duration_s = 0;  ///< over done commands with a start time
   double mean_commands_between_errors = 0;  ///< executed / max(1, errors) (the seed's n)
 };
@@ -124,8 +131,11 @@ class Supervisor {
  private:
   TrackedCommand* find_mutable(std::uint64_t seq);
   std::vector<transport::Message> send_next(double now_s);
-  transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s);
-  void count_uplink(const transport::Message& message);
+  std::size_t message_count(std::size_t first) const;
+  transport::CommandStream make_message(std::size_t first, std::size_t count, double now_s) const;
+  void commit_sent(transport::CommandStream& message, std::size_t count, std::size_t bytes, double now_s);
+  std::size_t count_uplink(const transport::Message& message);
+  void resend_resume_if_lost(const transport::CommandStatus& status, double now_s);
   void infer_failure(const transport::WorkcellState& state, double now_s);
   void on_failure(const transport::CommandStatus& status, double now_s);
   void on_state(const transport::WorkcellState& state, double now_s);
@@ -143,13 +153,17 @@ class Supervisor {
   bool halted_ = false;
   bool aborted_ = false;
   bool recovering_ = false;
+  std::optional<transport::OperatorControl> resume_;  // the last resume, until the workcell acts on it
+  double resume_resend_s_ = -1;                       // no resend of it before this time
+  std::vector<transport::OperatorControl> pending_controls_;  // for the next step()
   std::optional<RemoteError> pending_error_;
   SupervisorStats stats_;
 };
 
-/// The retransmit timeout for a link of round trip `round_trip_s` [s]: two round trips plus 2 s of
-/// margin for jitter, the serialisation of what is queued and the workcell's reply. The timeout
-/// when the link is unknown is SupervisorConfig's default.
+/// The first retransmit timeout for a link of round trip `round_trip_s` [s], before any round trip
+/// was measured: two round trips plus 2 s of margin for jitter and the workcell's reply (what is
+/// queued ahead of a message is added per message at the link's rate). The timeout when the link
+/// is unknown is SupervisorConfig's default.
 /// @throws std::invalid_argument for a negative or non-finite round trip.
 double retransmit_timeout_for(double round_trip_s);
 

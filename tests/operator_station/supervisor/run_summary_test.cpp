@@ -26,7 +26,7 @@ CommandStatus status(std::uint64_t seq, CommandStatus::State state) {
 }
 
 TEST(RunSummary, EveryCommandDoneIsASuccessTimedFromTheFirstInputToTheLastConfirmation) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(two_moves(), 1.0);
   sup.step(1.0);
   sup.on_message(status(1, CommandStatus::State::kDone), 3.5);
@@ -44,7 +44,7 @@ TEST(RunSummary, EveryCommandDoneIsASuccessTimedFromTheFirstInputToTheLastConfir
 }
 
 TEST(RunSummary, AFailedCommandNamesItselfAndLeavesNoTaskTime) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(two_moves(), 0.0);
   sup.step(0.0);
   sup.on_message(status(1, CommandStatus::State::kFailed), 2.0);
@@ -57,7 +57,7 @@ TEST(RunSummary, AFailedCommandNamesItselfAndLeavesNoTaskTime) {
 }
 
 TEST(RunSummary, NotFinishedIsUnfinishedAndTheStationsOwnFailureWins) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(two_moves(), 0.0);
   sup.step(0.0);
   sup.on_message(status(1, CommandStatus::State::kDone), 2.0);
@@ -72,7 +72,7 @@ TEST(RunSummary, NotFinishedIsUnfinishedAndTheStationsOwnFailureWins) {
 }
 
 TEST(RunSummary, CommandsBeforeARecoveryNeedOnlyAFinalState) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(two_moves(), 0.0);
   sup.step(0.0);
   sup.on_message(status(1, CommandStatus::State::kFailed), 1.0);  // 2 is dropped

@@ -38,7 +38,7 @@ std::vector<transport::CommandStream> streams(const std::vector<transport::Messa
 }
 
 TEST(Supervisor, TeleprogrammingSendsEveryStreamAtOnceWithoutWaiting) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   EXPECT_EQ(sup.submit(slide_stream(), 0.0), 1u);
   EXPECT_EQ(sup.submit(slide_stream(), 0.1), 2u);
   const auto sent = streams(sup.step(0.1));
@@ -56,7 +56,7 @@ TEST(Supervisor, TeleprogrammingSendsEveryStreamAtOnceWithoutWaiting) {
 }
 
 TEST(Supervisor, MoveAndWaitSendsOneElementaryCommandThenWaitsForItsResult) {
-  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}});
+  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}, {}});
   sup.submit({cmd("Move (<0.1, 0, 0>, 0)"), cmd("Move (<0.2, 0, 0>, 0)")}, 0.0);
   auto sent = streams(sup.step(0.0));
   ASSERT_EQ(sent.size(), 1u);
@@ -71,7 +71,7 @@ TEST(Supervisor, MoveAndWaitSendsOneElementaryCommandThenWaitsForItsResult) {
 }
 
 TEST(Supervisor, MoveAndWaitGroupsSetupCommandsWithTheirMotion) {
-  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}});
+  Supervisor sup({Policy::kMoveAndWait, 5.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   const auto sent = streams(sup.step(0.0));
   ASSERT_EQ(sent.size(), 1u);
@@ -79,7 +79,7 @@ TEST(Supervisor, MoveAndWaitGroupsSetupCommandsWithTheirMotion) {
 }
 
 TEST(Supervisor, ARemoteFailureHaltsDropsWhatFollowsAndReportsWhatTheOperatorNeeds) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   sup.submit(slide_stream(), 0.0);
   sup.step(0.0);
@@ -106,7 +106,7 @@ TEST(Supervisor, ARemoteFailureHaltsDropsWhatFollowsAndReportsWhatTheOperatorNee
 }
 
 TEST(Supervisor, ResumeResynchronisesTheWorkcellAndARecoveryIsCounted) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   sup.step(0.0);
   sup.on_message(status(3, CommandStatus::State::kFailed, 3), 1.0);
@@ -126,7 +126,7 @@ TEST(Supervisor, ResumeResynchronisesTheWorkcellAndARecoveryIsCounted) {
 }
 
 TEST(Supervisor, UnacknowledgedStreamsAreRetransmittedUntilAcked) {
-  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   sup.step(0.0);
   EXPECT_TRUE(sup.step(2.9).empty());
@@ -140,7 +140,7 @@ TEST(Supervisor, UnacknowledgedStreamsAreRetransmittedUntilAcked) {
 }
 
 TEST(Supervisor, AbortDropsEverythingAndRefusesNewWork) {
-  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 3.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   const auto control = sup.abort(0.5);
   EXPECT_EQ(control.kind, transport::OperatorControl::Kind::kAbort);
@@ -167,7 +167,7 @@ namespace teleprog::supervisor {
 namespace {
 
 TEST(Supervisor, AWorkcellStateCompletesCommandsWhoseStatusWasLost) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   sup.step(0.0);
   transport::WorkcellState state;
@@ -184,7 +184,7 @@ TEST(Supervisor, AWorkcellStateCompletesCommandsWhoseStatusWasLost) {
 }
 
 TEST(Supervisor, AWorkcellStateInErrorFailsTheCommandWhoseStatusAndAlertWereLost) {
-  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}});
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
   sup.submit(slide_stream(), 0.0);
   sup.submit(slide_stream(), 0.0);
   sup.step(0.0);
