@@ -19,6 +19,7 @@
 #include "common/transport/arrival_log.h"
 #include "idl/dds/site.h"
 #include "remote_workcell/app/link_responder.h"
+#include "remote_workcell/app/link_settings.h"
 #include "remote_workcell/app/workcell_runner.h"
 
 #include <nlohmann/json.hpp>
@@ -120,7 +121,7 @@ int run_program(const tp::scenario::Scenario& scenario, const tp::lang::Program&
 struct Settings {
   tp::runtime::ProcessOptions process = tp::runtime::ProcessOptions::on_domain(11);
   double state_rate_hz = 2.0;
-  std::string scenario_path, program_path, results_path, trace_path;
+  std::string scenario_path, program_path, results_path, trace_path, link_path;
   double max_time_s = 600.0;
 };
 
@@ -134,18 +135,32 @@ void add_flags(CLI::App& app, Settings& s) {
       ->needs("--program");
   app.add_option("--max-time", s.max_time_s, "With --program: simulated-time limit [s]")->check(CLI::PositiveNumber);
   app.add_option("--state-rate", s.state_rate_hz, "WorkcellState messages per second")->check(CLI::PositiveNumber);
+  app.add_option("--link", s.link_path,
+                 "Link profile in use: what is sent is paced to its downlink, in priority order, and an "
+                 "unanswered failure is repeated after its retransmit timeout");
+}
+
+/// What the workcell sends waits in the downlink queue of the link in use (unlimited without one).
+tp::transport::DownlinkQueue downlink_queue(const std::optional<tp::link::LinkProfile>& link) {
+  if (!link) return tp::transport::DownlinkQueue({});
+  const auto format = tp::transport::frame_format_for(link->downlink.bandwidth_bps);
+  return tp::transport::DownlinkQueue(tp::workcell::downlink_queue_config(
+      *link, [format](const tp::transport::Message& m) { return tp::dds::link_frame_bytes(m, format); }));
 }
 
 /// Serves the link in real time: the simulation is stepped to catch up with the steady clock.
-int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenario) {
+int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenario,
+          const std::optional<tp::link::LinkProfile>& link) {
   tp::time::HostSteadyClock clock;
   tp::dds::DdsEndpoint endpoint(tp::dds::site_endpoint("remote_workcell", s.process, tp::transport::Direction::kDownlink));
   std::unique_ptr<tp::workcell::WorkcellRunner> runner;
   if (scenario) {
-    tp::workcell::RunnerOptions runner_options = runner_options_of(*scenario);
+    tp::workcell::RunnerOptions runner_options = link ? tp::workcell::runner_options_for(*link) : tp::workcell::RunnerOptions{};
+    runner_options.q0 = runner_options_of(*scenario).q0;
     runner_options.state_period_s = 1.0 / s.state_rate_hz;
     runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
   }
+  tp::transport::DownlinkQueue downlink = downlink_queue(link);
   tp::workcell::LinkResponder responder(1.0 / s.state_rate_hz);
   tp::transport::ArrivalLog arrivals;
   const double start_s = clock.now_s();
@@ -162,20 +177,21 @@ int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenar
     for (const auto& message : endpoint.take()) {
       const double received_s = clock.now_s();
       arrivals.record(message, received_s);
-      const auto replies = runner ? runner->on_message(message) : responder.on_message(message, received_s);
-      for (const auto& reply : replies) endpoint.publish(reply);
+      auto replies = runner ? runner->on_message(message) : responder.on_message(message, received_s);
+      for (auto& reply : replies) downlink.push(std::move(reply), received_s);
     }
     if (runner) {
       const double behind_s = (now_s - sim_origin_s) - runner->time_s();
       if (behind_s > runner->physics_dt_s()) {
         for (auto& message : runner->step(std::min(behind_s, 0.05))) {
           tp::transport::header_of(message).sent_s = clock.now_s();  // mission (host) clock
-          endpoint.publish(message);
+          downlink.push(std::move(message), clock.now_s());
         }
       }
     } else {
-      for (const auto& message : responder.step(now_s)) endpoint.publish(message);
+      for (auto& message : responder.step(now_s)) downlink.push(std::move(message), now_s);
     }
+    for (const auto& message : downlink.take(clock.now_s())) endpoint.publish(message);
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   tp::log::info("stopping");
@@ -193,9 +209,11 @@ int main(int argc, char** argv) {
 
   std::optional<tp::scenario::Scenario> scenario;
   std::optional<tp::lang::Program> program;
+  std::optional<tp::link::LinkProfile> link;
   try {
     tp::runtime::start_process("workcell", s.process);
     if (!s.scenario_path.empty()) scenario = tp::scenario::load_scenario(tp::runtime::find_project_file(s.scenario_path));
+    if (!s.link_path.empty()) link = tp::link::load_profile(tp::runtime::find_project_file(s.link_path));
     if (!s.program_path.empty()) program = tp::lang::load_program_file(s.program_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "remote_workcell: %s\n", e.what());
@@ -203,7 +221,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (program) return run_program(*scenario, *program, s.program_path, s.results_path, s.trace_path, s.max_time_s);
-    return serve(s, scenario);
+    return serve(s, scenario, link);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "remote_workcell: %s\n", e.what());
     return 2;

@@ -73,6 +73,8 @@ interpreter::InterpreterConfig interpreter_config(const scenario::Scenario& s, c
 
 const char* status_name(CommandStatus::State s) { return transport::state_name(s); }
 
+constexpr double kMaxFailureRepeatS = 60.0;  // the back-off's cap, as the station's retransmit timeout
+
 }  // namespace
 
 WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::RobotModel& model,
@@ -170,8 +172,14 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     status.ack_seq = receiver_.ack_seq();
     const auto c = commands_.find(status.seq);
     record(status, c == commands_.end() ? nullptr : &c->second);
+    if (status.state == CommandStatus::State::kFailed) {
+      // Repeated until the station shows it knows (failure_repeat_s).
+      halted_at_seq_ = std::max(halted_at_seq_, status.seq);
+      failure_ = Failure{status, time_s() + options_.failure_repeat_s, options_.failure_repeat_s};
+    }
     messages.emplace_back(std::move(status));
   }
+  receiver_.hold(interpreter_.halted());
   for (auto alert : out.alerts) {
     alert.header = {options_.source, alert_seq_++, time_s()};
     messages.emplace_back(std::move(alert));
@@ -186,49 +194,84 @@ std::vector<Message> WorkcellRunner::feed(std::uint64_t stream_id, std::uint32_t
   return messages;
 }
 
+void WorkcellRunner::deliver(const std::vector<transport::CommandReceiver::Delivered>& delivered,
+                             std::vector<Message>& messages) {
+  for (const auto& d : delivered) {
+    const auto decoded = lang::from_wire(d.command);
+    if (!decoded.ok()) {
+      // Malformed on the wire: rejected one by one, the robot never moves on it.
+      CommandStatus s;
+      s.header = {options_.source, status_seq_++, time_s()};
+      s.stream_id = d.stream_id;
+      s.seq = d.command.seq;
+      s.index_in_stream = d.index_in_stream;
+      s.state = CommandStatus::State::kRejected;
+      s.reason = decoded.error;
+      s.ack_seq = receiver_.ack_seq();
+      record(s, nullptr);
+      messages.emplace_back(std::move(s));
+      continue;
+    }
+    auto more = feed(d.stream_id, d.index_in_stream, *decoded.value);
+    messages.insert(messages.end(), more.begin(), more.end());
+  }
+}
+
+void WorkcellRunner::on_stream(const transport::CommandStream& stream, std::vector<Message>& messages) {
+  const auto delivered = receiver_.on_message(stream);
+  deliver(delivered, messages);
+  // A halted workcell keeps what arrives for the operator's resume and says nothing of it (what
+  // the station sent before it knew of the failure is discarded then); anything else that
+  // delivered nothing is answered: a duplicate, or a message held out of order, named by its
+  // last seq so that the station does not resend it (a selective acknowledgement).
+  if (!delivered.empty() || (receiver_.held() && !receiver_.last_was_duplicate())) return;
+  CommandStatus ack;
+  ack.header = {options_.source, status_seq_++, time_s()};
+  ack.stream_id = stream.stream_id;
+  ack.seq = stream.commands.empty() ? receiver_.ack_seq() : stream.commands.back().seq;
+  ack.state = CommandStatus::State::kAccepted;
+  ack.ack_seq = receiver_.ack_seq();
+  ack.echo_sent_s = stream.header.sent_s;
+  messages.emplace_back(std::move(ack));
+}
+
+void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messages) {
+  if (interpreter_.halted()) {
+    // A copy of an earlier resume (duplicated, or resent) names a seq at or below this halt.
+    if (next_seq <= halted_at_seq_) return;
+    // What arrived while halted below the resume point was sent before the station knew of the
+    // failure: discarded now, never executed.
+    const auto dropped = receiver_.resync(std::max(next_seq, receiver_.ack_seq() + 1));
+    for (const auto& d : dropped) {
+      const auto decoded = lang::from_wire(d.command);
+      if (decoded.ok()) emit(interpreter_.receive(d.stream_id, d.index_in_stream, *decoded.value, time_s(), observe()), messages);
+    }
+  } else {
+    if (next_seq <= receiver_.ack_seq()) return;  // stale: commands after it already ran
+    receiver_.resync(next_seq);
+  }
+  interpreter_.resume();
+  failure_.reset();
+  receiver_.hold(false);
+  deliver(receiver_.take_ready(), messages);
+}
+
 std::vector<Message> WorkcellRunner::on_message(const Message& message) {
   std::vector<Message> messages;
+  last_uplink_s_ = time_s();
   if (const auto* stream = std::get_if<transport::CommandStream>(&message)) {
-    const auto delivered = receiver_.on_message(*stream);
-    for (const auto& d : delivered) {
-      const auto decoded = lang::from_wire(d.command);
-      if (!decoded.ok()) {
-        // Malformed on the wire: rejected one by one, the robot never moves on it.
-        CommandStatus s;
-        s.header = {options_.source, status_seq_++, time_s()};
-        s.stream_id = d.stream_id;
-        s.seq = d.command.seq;
-        s.index_in_stream = d.index_in_stream;
-        s.state = CommandStatus::State::kRejected;
-        s.reason = decoded.error;
-        s.ack_seq = receiver_.ack_seq();
-        record(s, nullptr);
-        messages.emplace_back(std::move(s));
-        continue;
-      }
-      auto more = feed(d.stream_id, d.index_in_stream, *decoded.value);
-      messages.insert(messages.end(), more.begin(), more.end());
-    }
-    if (delivered.empty()) {
-      CommandStatus ack;  // a duplicate or early message: acknowledge what we have
-      ack.header = {options_.source, status_seq_++, time_s()};
-      ack.stream_id = stream->stream_id;
-      ack.seq = receiver_.ack_seq();
-      ack.state = CommandStatus::State::kAccepted;
-      ack.ack_seq = receiver_.ack_seq();
-      ack.echo_sent_s = stream->header.sent_s;
-      messages.emplace_back(std::move(ack));
-    }
+    on_stream(*stream, messages);
   } else if (const auto* control = std::get_if<transport::OperatorControl>(&message)) {
     using Kind = transport::OperatorControl::Kind;
     switch (control->kind) {
-      case Kind::kResume:
-        receiver_.resync(std::max(control->seq, receiver_.ack_seq() + 1));
-        interpreter_.resume();
+      case Kind::kResume: resume(control->seq, messages); break;
+      case Kind::kAbort:
+        failure_.reset();
+        emit(interpreter_.abort(time_s(), observe()), messages);
         break;
-      case Kind::kAbort: emit(interpreter_.abort(time_s(), observe()), messages); break;
       case Kind::kResync: receiver_.resync(control->seq); break;
       case Kind::kRequestEnvironment:
+        if (failure_ && control->seq == failure_->status.seq) failure_.reset();  // the station knows
         messages.emplace_back(environment_update("request", control->seq, false));  // echoes the request
         break;
       case Kind::kPing: break;
@@ -301,8 +344,19 @@ void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report
              touching.empty() ? " none" : touching);
 }
 
+void WorkcellRunner::repeat_failure(std::vector<Message>& messages) {
+  if (!failure_ || !(options_.failure_repeat_s > 0) || time_s() < failure_->next_s) return;
+  transport::CommandStatus again = failure_->status;
+  again.header = {options_.source, status_seq_++, time_s()};
+  again.ack_seq = receiver_.ack_seq();
+  messages.emplace_back(std::move(again));
+  failure_->period_s = std::min(2.0 * failure_->period_s, kMaxFailureRepeatS);
+  failure_->next_s = time_s() + failure_->period_s;
+}
+
 std::vector<Message> WorkcellRunner::step(double dt_s) {
   std::vector<Message> messages;
+  repeat_failure(messages);
   const int steps = std::max(1, static_cast<int>(std::lround(dt_s / sim_->dt_s())));
   for (int i = 0; i < steps; ++i) {
     const auto obs = observe();

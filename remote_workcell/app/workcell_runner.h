@@ -25,6 +25,11 @@ namespace teleprog::workcell {
 
 struct RunnerOptions {
   double state_period_s = 0.5;   ///< WorkcellState rate (sparse downlink, §4.8)
+  /// A failed status is sent again after this long [s] (doubling each time) until the station
+  /// shows it knows: an environment request naming it, a resume past it or an abort. 0: never
+  /// (a lossless link). About the first retransmit timeout of the link (the round trip plus the
+  /// serialisation of the status and the station's answer).
+  double failure_repeat_s = 0.0;
   std::string source = "workcell";
   /// Initial joints; default: the flange pointing down above the first fixed object.
   std::optional<robot::Joints> q0;
@@ -85,6 +90,12 @@ class WorkcellRunner {
 
  private:
   void record(const transport::CommandStatus& status, const lang::Command* command);
+  void on_stream(const transport::CommandStream& stream, std::vector<transport::Message>& messages);
+  void deliver(const std::vector<transport::CommandReceiver::Delivered>& delivered,
+               std::vector<transport::Message>& messages);
+  /// The operator's resume at next_seq (stale copies of an earlier one are ignored).
+  void resume(std::uint64_t next_seq, std::vector<transport::Message>& messages);
+  void repeat_failure(std::vector<transport::Message>& messages);
   /// The controller compensates the weight of what the gripper holds (checked after every
   /// primitive).
   void update_payload();
@@ -110,6 +121,14 @@ class WorkcellRunner {
   std::string payload_object_;  // what the controller's payload compensation is for
   bool running_primitive_ = false;
   double next_state_s_ = 0.0;
+  double last_uplink_s_ = 0.0;      // when the last uplink message arrived
+  std::uint64_t halted_at_seq_ = 0;  // the highest failed seq: resumes at or below it are stale
+  struct Failure {
+    transport::CommandStatus status;
+    double next_s;    // when it goes again
+    double period_s;  // doubles after each repeat
+  };
+  std::optional<Failure> failure_;  // the failure the station has not yet shown it knows
   std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;
 };
 

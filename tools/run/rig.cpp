@@ -3,34 +3,36 @@
 #include "common/time/clock.h"
 #include "idl/dds/dds_endpoint.h"
 #include "link_emulator/link/in_memory_link.h"
+#include "remote_workcell/app/link_settings.h"
 #include "remote_workcell/app/workcell_runner.h"
 #include "remote_workcell/sim/workcell_sim.h"
 
 #include <algorithm>
 
 namespace teleprog::run {
+namespace {
 
-double state_period_s(const link::LinkProfile& p) {
-  // Sparse state (§4.8) must leave the downlink to statuses: at most a fifth of a slow link's
-  // bandwidth (a state message is ~230 B on the wire), and never more often than 2 Hz.
-  constexpr double kStateBits = 8.0 * (230 + 16);
-  if (p.downlink.bandwidth_bps <= 0) return 0.5;
-  return std::max(0.5, 5.0 * kStateBits / p.downlink.bandwidth_bps);
+transport::DownlinkQueueConfig downlink_queue_config(const link::LinkProfile& profile) {
+  const transport::FrameFormat format = link::link_frame_format(profile, transport::Direction::kDownlink);
+  return workcell::downlink_queue_config(
+      profile, [format](const transport::Message& m) { return dds::link_frame_bytes(m, format); });
 }
+
+}  // namespace
 
 struct InProcessRig::Parts {
   Parts(const link::LinkProfile& profile, std::uint64_t seed)
-      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size) {}
+      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size), downlink(downlink_queue_config(profile)) {}
   time::SimulatedClock clock;
   link::InMemoryLink channel;
+  transport::DownlinkQueue downlink;  // the workcell's side of the downlink
 };
 
 namespace {
 
 workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile) {
-  workcell::RunnerOptions o;
+  workcell::RunnerOptions o = workcell::runner_options_for(profile);
   if (s.robot.initial_given) o.q0 = s.robot.q0;
-  o.state_period_s = state_period_s(profile);
   return o;
 }
 
@@ -54,7 +56,8 @@ bool InProcessRig::tick() {
   transport::Endpoint& to_workcell = parts_->channel.workcell();
   const double now_s = parts_->clock.now_s();
   for (const auto& m : to_station.take()) {
-    downlink_bytes_ += dds::link_frame_size(m);
+    downlink_bytes_ += dds::link_frame_bytes(m, link::link_frame_format(parts_->channel.link().profile(),
+                                                                        transport::Direction::kDownlink));
     // As the station process does: start once a workcell state came through the link.
     link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
     station_.receive(m, now_s);
@@ -67,10 +70,12 @@ bool InProcessRig::tick() {
     }
     if (auto e = station_.take_error()) errors_.push_back(std::move(*e));
   }
+  transport::DownlinkQueue& downlink = parts_->downlink;
   for (const auto& m : to_workcell.take()) {
-    for (const auto& reply : workcell_->on_message(m)) to_workcell.publish(reply);
+    for (auto& reply : workcell_->on_message(m)) downlink.push(std::move(reply), now_s);
   }
-  for (const auto& m : workcell_->step(workcell_->physics_dt_s())) to_workcell.publish(m);
+  for (auto& m : workcell_->step(workcell_->physics_dt_s())) downlink.push(std::move(m), now_s);
+  for (const auto& m : downlink.take(now_s)) to_workcell.publish(m);
   parts_->clock.advance_to(workcell_->time_s());
   return false;
 }

@@ -30,10 +30,6 @@ struct RigOptions {
   std::function<void(const station::SentStream&)> on_stream;
 };
 
-/// The workcell's state period for a link: sparse enough to leave a slow downlink to the
-/// statuses (at most a fifth of its bandwidth), never faster than 2 Hz.
-double state_period_s(const link::LinkProfile& profile);
-
 class InProcessRig {
  public:
   /// @throws std::invalid_argument from the link model or the workcell (bad scenario, q0).

@@ -71,16 +71,14 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
   return args;
 }
 
-station::RunReport distributed(const RunOptions& o, const std::string& program_path, const std::string& link_path,
-                               const link::LinkProfile& profile) {
+station::RunReport distributed(const RunOptions& o, const std::string& program_path, const std::string& link_path) {
   const std::string bin = o.bin_dir.empty() ? runtime::executable_dir() : o.bin_dir;
   const std::string a = std::to_string(o.domain_a), b = std::to_string(o.domain_a + 1);
   const std::string report_path = "/tmp/teleprog_run_" + std::to_string(getpid()) + ".json";
   const pid_t emulator = spawn({bin + "/link_emulator", "--profile", link_path, "--domain-a", a, "--domain-b", b,
                                 "--seed", std::to_string(o.seed), "--log-level", "warn", "--rt-priority", "20"});
-  const pid_t remote = spawn({bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b, "--state-rate",
-                              std::to_string(1.0 / state_period_s(profile)), "--log-level", "warn", "--rt-priority",
-                              "20"});
+  const pid_t remote = spawn({bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b, "--link", link_path,
+                              "--log-level", "warn", "--rt-priority", "20"});
   const pid_t station_pid = spawn(station_command(o, bin, a, program_path, link_path, report_path));
   int status = 0;
   waitpid(station_pid, &status, 0);
@@ -122,7 +120,7 @@ station::RunReport run_scenario(const RunOptions& o) {
   std::optional<lang::Program> program;
   if (program_path) program = lang::load_program_file(*program_path);
   station::RunReport report = o.mode == "in-process" ? in_process(resolved, scenario, program, profile)
-                                                     : distributed(resolved, program_path.value_or(""), link_path, profile);
+                                                     : distributed(resolved, program_path.value_or(""), link_path);
   report.scenario = o.scenario;
   report.program = program_path ? *program_path : "(live: plan of " + scenario_path + ")";
   report.link_profile = profile.name;
