@@ -42,6 +42,7 @@ struct Settings {
   std::string program_path, policy = "teleprogramming", link_path, commands_out, report_path, scenario_path;
   std::uint64_t seed = 1;
   double operator_speed_m_per_s = 0.05;
+  double heartbeat_s = 0;
 };
 
 /// What the flags name, loaded and checked before anything starts.
@@ -68,6 +69,9 @@ void add_flags(CLI::App& app, Settings& s) {
   app.add_option("--seed", s.seed, "Run seed recorded in the report");
   app.add_option("--operator-speed", s.operator_speed_m_per_s, "Operator pace in the virtual world [m/s]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--heartbeat", s.heartbeat_s,
+                 "Ping the workcell after this many seconds without another message (its --watchdog; 0: off)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 /// @throws std::exception naming the file and field at fault.
@@ -221,9 +225,11 @@ int main(int argc, char** argv) {
   std::unique_ptr<tp::station::Station> station;
   try {
     in = load_inputs(s);
+    if (in.link) s.check.uplink = {in.link->uplink.bandwidth_bps, in.link->uplink.framing_overhead_bytes};
     if (in.program || in.scenario) {
-      station = tp::station::make_station(in.scenario ? *in.scenario : tp::scenario::Scenario{}, in.program,
-                                          tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size));
+      auto options = tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size);
+      options.supervisor.heartbeat_s = s.heartbeat_s;
+      station = tp::station::make_station(in.scenario ? *in.scenario : tp::scenario::Scenario{}, in.program, options);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "operator_station: %s\n", e.what());

@@ -120,6 +120,7 @@ transport::CommandStream Supervisor::make_message(std::size_t first, std::size_t
 std::size_t Supervisor::count_uplink(const transport::Message& message) {
   const std::size_t bytes = config_.wire_size(message);
   stats_.uplink_bytes += bytes;
+  last_sent_s_ = std::max(last_sent_s_, transport::header_of(message).sent_s);
   return bytes;
 }
 
@@ -147,6 +148,7 @@ void Supervisor::commit_sent(transport::CommandStream& message, std::size_t coun
   ++stats_.streams_sent;
   stats_.uplink_bytes += bytes;
   stats_.stream_bytes += bytes;
+  last_sent_s_ = now_s;
   next_unsent_ += count;
 }
 
@@ -183,8 +185,20 @@ std::vector<transport::Message> Supervisor::step(double now_s) {
   if (!halted_ && !aborted_) {
     for (auto& m : send_next(now_s)) out.push_back(std::move(m));
   }
+  heartbeat(out, now_s);
   stats_.retransmissions = sender_.retransmissions();
   return out;
+}
+
+void Supervisor::heartbeat(std::vector<transport::Message>& out, double now_s) {
+  if (last_sent_s_ < 0) last_sent_s_ = now_s;  // the first step
+  if (!(config_.heartbeat_s > 0) || now_s - last_sent_s_ < config_.heartbeat_s) return;
+  transport::OperatorControl ping;
+  ping.header = {config_.source, next_message_seq_++, now_s};
+  ping.kind = transport::OperatorControl::Kind::kPing;
+  sender_.on_other_sent(count_uplink(ping), now_s);
+  out.emplace_back(std::move(ping));
+  last_sent_s_ = now_s;
 }
 
 void Supervisor::drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped) {
@@ -265,6 +279,10 @@ void Supervisor::infer_failure(const transport::WorkcellState& state, double now
 void Supervisor::on_message(const transport::Message& message, double now_s) {
   if (const auto* state = std::get_if<transport::WorkcellState>(&message)) {
     on_state(*state, now_s);
+    return;
+  }
+  if (const auto* alert = std::get_if<transport::Alert>(&message); alert && alert->code == "workcell_restarted") {
+    sender_.forget_selective_acks();  // what it held out of order is gone: resend on timeout
     return;
   }
   const auto* status = std::get_if<CommandStatus>(&message);

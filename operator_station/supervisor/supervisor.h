@@ -76,6 +76,9 @@ struct SupervisorConfig {
   /// The uplink's rate and framing (the profile's): streams are paced to it and their timeouts
   /// count from when they leave its transmitter. Default: unlimited.
   transport::LinkRate uplink;
+  /// A ping goes up after this long without any other message [s], so that the workcell's
+  /// link-loss watchdog (RunnerOptions::watchdog_s, well above it) hears the station. 0: none.
+  double heartbeat_s = 0.0;
 };
 
 struct SupervisorStats {
@@ -136,6 +139,7 @@ class Supervisor {
   void commit_sent(transport::CommandStream& message, std::size_t count, std::size_t bytes, double now_s);
   std::size_t count_uplink(const transport::Message& message);
   void resend_resume_if_lost(const transport::CommandStatus& status, double now_s);
+  void heartbeat(std::vector<transport::Message>& out, double now_s);
   void infer_failure(const transport::WorkcellState& state, double now_s);
   void on_failure(const transport::CommandStatus& status, double now_s);
   void on_state(const transport::WorkcellState& state, double now_s);
@@ -156,6 +160,7 @@ class Supervisor {
   std::optional<transport::OperatorControl> resume_;  // the last resume, until the workcell acts on it
   double resume_resend_s_ = -1;                       // no resend of it before this time
   std::vector<transport::OperatorControl> pending_controls_;  // for the next step()
+  double last_sent_s_ = -1;  // when the last uplink message went (the heartbeat)
   std::optional<RemoteError> pending_error_;
   SupervisorStats stats_;
 };

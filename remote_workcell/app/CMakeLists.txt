@@ -1,4 +1,4 @@
-tp_library(tp_workcell_app SOURCES link_responder.cpp link_settings.cpp workcell_runner.cpp
+tp_library(tp_workcell_app SOURCES execution_log.cpp link_responder.cpp link_settings.cpp workcell_runner.cpp
   PUBLIC_DEPS tp_transport tp_link_profile tp_interpreter tp_control tp_scenario tp_robot
   PRIVATE_DEPS tp_sim tp_lang tp_log)
 tp_executable(remote_workcell SOURCES main.cpp

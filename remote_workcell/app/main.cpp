@@ -121,7 +121,8 @@ int run_program(const tp::scenario::Scenario& scenario, const tp::lang::Program&
 struct Settings {
   tp::runtime::ProcessOptions process = tp::runtime::ProcessOptions::on_domain(11);
   double state_rate_hz = 2.0;
-  std::string scenario_path, program_path, results_path, trace_path, link_path;
+  std::string scenario_path, program_path, results_path, trace_path, link_path, exec_log;
+  double watchdog_s = 0;
   double max_time_s = 600.0;
 };
 
@@ -138,6 +139,13 @@ void add_flags(CLI::App& app, Settings& s) {
   app.add_option("--link", s.link_path,
                  "Link profile in use: what is sent is paced to its downlink, in priority order, and an "
                  "unanswered failure is repeated after its retransmit timeout");
+  app.add_option("--watchdog", s.watchdog_s,
+                 "Hold the robot after this many seconds without any message from the station, until the "
+                 "operator resumes (0: off; pair with the station's --heartbeat)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--exec-log", s.exec_log,
+                 "Execution log (appended, written before every acknowledgement and result); a restart on "
+                 "it resumes without losing an acknowledged command or executing one twice");
 }
 
 /// What the workcell sends waits in the downlink queue of the link in use (unlimited without one).
@@ -158,6 +166,8 @@ int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenar
     tp::workcell::RunnerOptions runner_options = link ? tp::workcell::runner_options_for(*link) : tp::workcell::RunnerOptions{};
     runner_options.q0 = runner_options_of(*scenario).q0;
     runner_options.state_period_s = 1.0 / s.state_rate_hz;
+    runner_options.watchdog_s = s.watchdog_s;
+    runner_options.execution_log = s.exec_log;
     runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
   }
   tp::transport::DownlinkQueue downlink = downlink_queue(link);

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace teleprog::workcell {
 
@@ -83,15 +84,67 @@ WorkcellRunner::WorkcellRunner(const scenario::Scenario& scenario, const robot::
       model_(model),
       options_(std::move(options)),
       interpreter_(interpreter_config(scenario, model, options_)) {
+  // A log of an earlier run: the arm and the objects are where it left them.
+  const ExecutionReplay replay =
+      options_.execution_log.empty() ? ExecutionReplay{} : replay_execution_log(options_.execution_log);
   std::vector<sim::SimObject> objects;
-  for (const auto& o : scenario_.true_objects()) objects.push_back(sim::sim_object(o));
-  const sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
+  for (const auto& o : scenario_.true_objects()) {
+    objects.push_back(sim::sim_object(o));
+    if (const auto it = replay.objects.find(o.name); it != replay.objects.end()) objects.back().X_WO = it->second;
+  }
+  sim::SimOptions sim_opts = sim::sim_options(scenario_.workcell);
+  if (replay.q) sim_opts.initial_opening_m = replay.opening_m;
   // Default start: flange down in front of the robot, clear of a table top at the base height.
-  const robot::Joints q0 = options_.q0 ? *options_.q0 : robot::default_start_configuration(model_);
+  const robot::Joints q0 =
+      replay.q ? *replay.q : options_.q0 ? *options_.q0 : robot::default_start_configuration(model_);
   sim_ = std::make_unique<sim::WorkcellSim>(model_, objects, sim_opts, q0);
   controller_ = std::make_unique<control::HybridController>(sim_->dynamic_model(),
                                                             controller_params(scenario_.workcell, sim_opts));
   controller_->reset(controller_input());
+  log_ = std::make_unique<ExecutionLog>(options_.execution_log);
+  if (replay.boots > 0) restart_from(replay);
+}
+
+transport::Alert WorkcellRunner::alert(transport::Alert::Severity severity, const std::string& code,
+                                       const std::string& text) const {
+  transport::Alert a;
+  a.header = {options_.source, 0, time_s()};
+  a.severity = severity;
+  a.code = code;
+  a.message = text;
+  a.X_WE = pose_value(sim_->X_WE());
+  return a;
+}
+
+void WorkcellRunner::restart_from(const ExecutionReplay& replay) {
+  receiver_.resync(replay.delivered_through + 1);
+  const std::vector<std::uint64_t> open = replay.open();
+  const std::string text =
+      "the workcell restarted on its execution log after seq " + std::to_string(replay.delivered_through);
+  interpreter::Output out;
+  // The station forgets what it believed held out of order here: that is gone.
+  out.alerts.push_back(alert(transport::Alert::Severity::kWarning, "workcell_restarted", text));
+  if (!open.empty()) {
+    // Acknowledged, not finished: the first fails (it may have been moving), the rest never ran.
+    out.statuses = interpreter_.abort(time_s(), observe()).statuses;  // halts (its queue is empty)
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      const auto& c = replay.commands.at(open[i]);
+      CommandStatus s;
+      s.stream_id = c.stream_id;
+      s.seq = open[i];
+      s.index_in_stream = c.index;
+      s.state = i == 0 ? CommandStatus::State::kFailed : CommandStatus::State::kDiscarded;
+      s.termination = i == 0 ? "interrupted" : "";
+      s.reason = i == 0 ? "interrupted by a workcell restart" : "discarded after a workcell restart";
+      s.achieved_pose = pose_value(sim_->X_WE());
+      out.statuses.push_back(s);
+    }
+    out.alerts.push_back(alert(transport::Alert::Severity::kError, "interrupted",
+                               text + ": seq " + std::to_string(open.front()) + " interrupted, " +
+                                   std::to_string(open.size() - 1) +
+                                   " acknowledged command(s) discarded, none executed twice"));
+  }
+  emit(out, startup_);
 }
 
 WorkcellRunner::~WorkcellRunner() = default;
@@ -172,6 +225,7 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     status.ack_seq = receiver_.ack_seq();
     const auto c = commands_.find(status.seq);
     record(status, c == commands_.end() ? nullptr : &c->second);
+    log_status(status);  // before it leaves
     if (status.state == CommandStatus::State::kFailed) {
       // Repeated until the station shows it knows (failure_repeat_s).
       halted_at_seq_ = std::max(halted_at_seq_, status.seq);
@@ -180,9 +234,9 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     messages.emplace_back(std::move(status));
   }
   receiver_.hold(interpreter_.halted());
-  for (auto alert : out.alerts) {
-    alert.header = {options_.source, alert_seq_++, time_s()};
-    messages.emplace_back(std::move(alert));
+  for (auto a : out.alerts) {
+    a.header = {options_.source, alert_seq_++, time_s()};
+    messages.emplace_back(std::move(a));
   }
 }
 
@@ -250,8 +304,10 @@ void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messag
     if (next_seq <= receiver_.ack_seq()) return;  // stale: commands after it already ran
     receiver_.resync(next_seq);
   }
+  log_->append(ExecutionLog::Event::kResync, receiver_.ack_seq() + 1);
   interpreter_.resume();
   failure_.reset();
+  hold_armed_ = false;
   receiver_.hold(false);
   deliver(receiver_.take_ready(), messages);
 }
@@ -259,6 +315,7 @@ void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messag
 std::vector<Message> WorkcellRunner::on_message(const Message& message) {
   std::vector<Message> messages;
   last_uplink_s_ = time_s();
+  link_lost_ = false;
   if (const auto* stream = std::get_if<transport::CommandStream>(&message)) {
     on_stream(*stream, messages);
   } else if (const auto* control = std::get_if<transport::OperatorControl>(&message)) {
@@ -269,7 +326,10 @@ std::vector<Message> WorkcellRunner::on_message(const Message& message) {
         failure_.reset();
         emit(interpreter_.abort(time_s(), observe()), messages);
         break;
-      case Kind::kResync: receiver_.resync(control->seq); break;
+      case Kind::kResync:
+        receiver_.resync(control->seq);
+        log_->append(ExecutionLog::Event::kResync, control->seq);
+        break;
       case Kind::kRequestEnvironment:
         if (failure_ && control->seq == failure_->status.seq) failure_.reset();  // the station knows
         messages.emplace_back(environment_update("request", control->seq, false));  // echoes the request
@@ -344,6 +404,42 @@ void WorkcellRunner::log_finish(std::uint64_t seq, const control::Report& report
              touching.empty() ? " none" : touching);
 }
 
+void WorkcellRunner::log_status(const CommandStatus& status) {
+  using State = CommandStatus::State;
+  using Event = ExecutionLog::Event;
+  if (!log_->enabled()) return;
+  switch (status.state) {
+    case State::kAccepted: log_->append(Event::kReceived, status.seq, status.stream_id, status.index_in_stream); return;
+    case State::kRejected:
+      log_->append(Event::kReceived, status.seq, status.stream_id, status.index_in_stream);
+      log_->append(Event::kRejected, status.seq);
+      return;
+    case State::kStarted: log_->append(Event::kStarted, status.seq); return;
+    case State::kDiscarded: log_->append(Event::kDiscarded, status.seq); return;
+    case State::kDone:
+    case State::kFailed: break;
+  }
+  log_->append(status.state == State::kDone ? Event::kDone : Event::kFailed, status.seq);
+  std::map<std::string, geometry::Pose> movable;
+  for (const auto& t : scenario_.true_objects()) {
+    if (t.fixed) continue;
+    if (const auto o = sim_->object(t.name)) movable[t.name] = o->X_WO;
+  }
+  log_->physical(sim_->q(), sim_->gripper().opening_m, movable);
+}
+
+void WorkcellRunner::watch_link(std::vector<Message>& messages) {
+  if (!(options_.watchdog_s > 0) || link_lost_ || time_s() - last_uplink_s_ < options_.watchdog_s) return;
+  link_lost_ = true;
+  hold_armed_ = true;
+  const std::string why = "link lost: no message from the station for " + std::to_string(options_.watchdog_s) +
+                          " s; holding position until the operator resumes";
+  interpreter::Output out;
+  out.alerts.push_back(alert(transport::Alert::Severity::kWarning, "link_lost", why));
+  emit(out, messages);
+  if (running_primitive_) controller_->stop(why, controller_input());  // fails the running command
+}
+
 void WorkcellRunner::repeat_failure(std::vector<Message>& messages) {
   if (!failure_ || !(options_.failure_repeat_s > 0) || time_s() < failure_->next_s) return;
   transport::CommandStatus again = failure_->status;
@@ -355,10 +451,11 @@ void WorkcellRunner::repeat_failure(std::vector<Message>& messages) {
 }
 
 std::vector<Message> WorkcellRunner::step(double dt_s) {
-  std::vector<Message> messages;
+  std::vector<Message> messages = std::exchange(startup_, {});
   repeat_failure(messages);
   const int steps = std::max(1, static_cast<int>(std::lround(dt_s / sim_->dt_s())));
   for (int i = 0; i < steps; ++i) {
+    watch_link(messages);
     const auto obs = observe();
     if (running_primitive_ && !controller_->running()) {
       running_primitive_ = false;
@@ -384,6 +481,9 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
       }
       controller_->start(*out.primitive, controller_input());
       running_primitive_ = true;  // a rejected start shows up as a finished kRejected report
+      if (hold_armed_) {
+        controller_->stop("link lost earlier: the workcell holds until the operator resumes", controller_input());
+      }
     }
     const auto u = controller_->step(controller_input(), sim_->dt_s());
     sim_->set_joint_torques(u.tau);

@@ -8,6 +8,7 @@
 #include "common/scenario/scenario.h"
 #include "common/transport/messages.h"
 #include "common/transport/reliable.h"
+#include "remote_workcell/app/execution_log.h"
 #include "remote_workcell/control/hybrid_controller.h"
 #include "remote_workcell/interpreter/interpreter.h"
 
@@ -30,6 +31,17 @@ struct RunnerOptions {
   /// (a lossless link). About the first retransmit timeout of the link (the round trip plus the
   /// serialisation of the status and the station's answer).
   double failure_repeat_s = 0.0;
+  /// Link-loss watchdog: after this long without any message from the station [s] the workcell
+  /// stops what it is doing and holds position (the running command fails "link lost"; when
+  /// idle, the next command to start does) until the operator's resume. 0: off. Pair with the
+  /// station's heartbeat (SupervisorConfig::heartbeat_s) well below it.
+  double watchdog_s = 0.0;
+  /// The execution log (execution_log.h): written before every acknowledgement and result; when
+  /// it already holds a run, the workcell restarts from it: the same next expected command, the
+  /// arm and objects where the log left them, the command that was executing failed
+  /// ("interrupted by a workcell restart") and those acknowledged but not started discarded, so
+  /// none runs twice and the station learns the fate of each. "": no log.
+  std::string execution_log;
   std::string source = "workcell";
   /// Initial joints; default: the flange pointing down above the first fixed object.
   std::optional<robot::Joints> q0;
@@ -96,6 +108,11 @@ class WorkcellRunner {
   /// The operator's resume at next_seq (stale copies of an earlier one are ignored).
   void resume(std::uint64_t next_seq, std::vector<transport::Message>& messages);
   void repeat_failure(std::vector<transport::Message>& messages);
+  void watch_link(std::vector<transport::Message>& messages);
+  void log_status(const transport::CommandStatus& status);
+  /// Restores what a log of an earlier run says (constructor); the messages go with the first step.
+  void restart_from(const ExecutionReplay& replay);
+  transport::Alert alert(transport::Alert::Severity severity, const std::string& code, const std::string& text) const;
   /// The controller compensates the weight of what the gripper holds (checked after every
   /// primitive).
   void update_payload();
@@ -129,6 +146,10 @@ class WorkcellRunner {
     double period_s;  // doubles after each repeat
   };
   std::optional<Failure> failure_;  // the failure the station has not yet shown it knows
+  bool link_lost_ = false;           // the watchdog tripped; cleared by the next uplink message
+  bool hold_armed_ = false;          // the next command to start is held; cleared by a resume
+  std::unique_ptr<ExecutionLog> log_;
+  std::vector<transport::Message> startup_;  // what a restart says, sent with the first step
   std::uint64_t state_seq_ = 1, status_seq_ = 1, env_seq_ = 1, alert_seq_ = 1;
 };
 

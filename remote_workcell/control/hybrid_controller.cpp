@@ -515,6 +515,13 @@ void HybridController::cartesian_update(const ControllerInput& in, double dt) {
   X_WEc_ = target;
 }
 
+void HybridController::stop(const std::string& why, const ControllerInput& in) {
+  if (!running_) return;
+  reacting_ = true;  // the task coordinates stay where they are: hold position
+  comply_ = false;
+  finish(Termination::kSafetyHold, why, in);
+}
+
 ControllerOutput HybridController::step(const ControllerInput& in, double dt_s) {
   ControllerOutput out;
   if (!(dt_s > 0) || !in.q.allFinite() || !in.qd.allFinite() || !in.F_S.allFinite()) {

@@ -183,6 +183,9 @@ class HybridController {
   /// Starts a primitive from the current commanded state. Returns "" when accepted, else why it
   /// was rejected (the report then holds kRejected); never throws.
   std::string start(const Primitive& primitive, const ControllerInput& in);
+  /// Stops the running primitive and holds position where the robot is, as a safety hold whose
+  /// report says `why` (e.g. the workcell lost its link to the station). No-op when idle.
+  void stop(const std::string& why, const ControllerInput& in);
   /// One control step of dt_s (the servo rate). Never throws.
   ControllerOutput step(const ControllerInput& in, double dt_s);
 

@@ -8,6 +8,7 @@
 #include "remote_workcell/sim/workcell_sim.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace teleprog::run {
 namespace {
@@ -30,9 +31,12 @@ struct InProcessRig::Parts {
 
 namespace {
 
-workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile) {
+workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile,
+                                       const RigOptions& rig) {
   workcell::RunnerOptions o = workcell::runner_options_for(profile);
   if (s.robot.initial_given) o.q0 = s.robot.q0;
+  o.watchdog_s = rig.watchdog_s;
+  o.execution_log = rig.execution_log;
   return o;
 }
 
@@ -45,11 +49,22 @@ InProcessRig::InProcessRig(const scenario::Scenario& scenario, const link::LinkP
       options_(std::move(options)),
       parts_(std::make_unique<Parts>(profile, options_.seed)),
       workcell_(std::make_unique<workcell::WorkcellRunner>(scenario, scenario.robot.model,
-                                                           runner_options(scenario, profile))) {}
+                                                           runner_options(scenario, profile, options_))) {}
 
 InProcessRig::~InProcessRig() = default;
 
 double InProcessRig::now_s() const { return parts_->clock.now_s(); }
+
+void InProcessRig::restart_workcell() {
+  if (options_.execution_log.empty()) throw std::logic_error("restart_workcell: the rig has no execution log");
+  const link::LinkProfile& profile = parts_->channel.link().profile();
+  workcell_.reset();  // the old process and what it had not sent
+  parts_->downlink = transport::DownlinkQueue(downlink_queue_config(profile));
+  workcell_ = std::make_unique<workcell::WorkcellRunner>(scenario_, scenario_.robot.model,
+                                                         runner_options(scenario_, profile, options_));
+  // The new process's clock starts at 0; the link's mission time goes on from where it is.
+  restart_offset_s_ = parts_->clock.now_s();
+}
 
 bool InProcessRig::tick() {
   transport::Endpoint& to_station = parts_->channel.station();
@@ -76,7 +91,7 @@ bool InProcessRig::tick() {
   }
   for (auto& m : workcell_->step(workcell_->physics_dt_s())) downlink.push(std::move(m), now_s);
   for (const auto& m : downlink.take(now_s)) to_workcell.publish(m);
-  parts_->clock.advance_to(workcell_->time_s());
+  parts_->clock.advance_to(restart_offset_s_ + workcell_->time_s());
   return false;
 }
 

@@ -15,6 +15,7 @@
 #include "operator_station/app/station_driver.h"
 
 #include <functional>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,10 @@ namespace teleprog::run {
 
 struct RigOptions {
   std::uint64_t seed = 1;  ///< the link's draws
+  /// The workcell's link-loss watchdog [s] (workcell::RunnerOptions::watchdog_s; 0: off).
+  double watchdog_s = 0.0;
+  /// The workcell's execution log (workcell::RunnerOptions::execution_log; "": none).
+  std::string execution_log;
   /// Called with every stream the station submits (for --commands-out).
   std::function<void(const station::SentStream&)> on_stream;
 };
@@ -48,6 +53,10 @@ class InProcessRig {
 
   double now_s() const;
   const workcell::WorkcellRunner& workcell() const { return *workcell_; }
+  /// The workcell process restarts now: a new runner on the same execution log (needs one) takes
+  /// over the link; what the old one had not yet handed the link is lost with it.
+  /// @throws std::logic_error without an execution log.
+  void restart_workcell();
   /// Every remote error the station took, in order.
   const std::vector<supervisor::RemoteError>& errors() const { return errors_; }
 
@@ -64,6 +73,7 @@ class InProcessRig {
   std::vector<supervisor::RemoteError> errors_;
   std::uint64_t downlink_bytes_ = 0;
   bool link_up_ = false;
+  double restart_offset_s_ = 0;  // mission time at the workcell's last restart (its clock starts at 0)
   double wall_s_ = 0;
 };
 

@@ -21,12 +21,19 @@ extern char** environ;
 namespace teleprog::run {
 namespace {
 
+/// The station's heartbeat for a workcell watchdog: four pings within its silence.
+double heartbeat_for(double watchdog_s) { return watchdog_s / 4; }
+
 station::RunReport in_process(const RunOptions& o, const scenario::Scenario& scenario,
                               const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
-  auto station = station::make_station(scenario, program, station::options_for(o.policy, profile, &dds::link_frame_size));
+  station::StationOptions station_options = station::options_for(o.policy, profile, &dds::link_frame_size);
+  station_options.supervisor.heartbeat_s = heartbeat_for(o.watchdog_s);
+  auto station = station::make_station(scenario, program, station_options);
   std::ofstream commands;
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.watchdog_s = o.watchdog_s;
+  rig_options.execution_log = o.execution_log;
   if (!o.commands_out.empty()) {
     commands.open(o.commands_out);
     if (!commands) throw std::runtime_error("cannot write '" + o.commands_out + "'");
@@ -68,6 +75,7 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
                            std::to_string(o.seed), "--report", report_path, "--log-level", "warn", "--rt-priority",
                            "20", "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) args.insert(args.end(), {"--commands-out", o.commands_out});
+  if (o.watchdog_s > 0) args.insert(args.end(), {"--heartbeat", std::to_string(heartbeat_for(o.watchdog_s))});
   return args;
 }
 
@@ -77,8 +85,11 @@ station::RunReport distributed(const RunOptions& o, const std::string& program_p
   const std::string report_path = "/tmp/teleprog_run_" + std::to_string(getpid()) + ".json";
   const pid_t emulator = spawn({bin + "/link_emulator", "--profile", link_path, "--domain-a", a, "--domain-b", b,
                                 "--seed", std::to_string(o.seed), "--log-level", "warn", "--rt-priority", "20"});
-  const pid_t remote = spawn({bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b, "--link", link_path,
-                              "--log-level", "warn", "--rt-priority", "20"});
+  std::vector<std::string> remote_args = {bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b,
+                                          "--link", link_path, "--log-level", "warn", "--rt-priority", "20"};
+  if (o.watchdog_s > 0) remote_args.insert(remote_args.end(), {"--watchdog", std::to_string(o.watchdog_s)});
+  if (!o.execution_log.empty()) remote_args.insert(remote_args.end(), {"--exec-log", o.execution_log});
+  const pid_t remote = spawn(remote_args);
   const pid_t station_pid = spawn(station_command(o, bin, a, program_path, link_path, report_path));
   int status = 0;
   waitpid(station_pid, &status, 0);

@@ -30,6 +30,9 @@ struct RunOptions {
   double max_time_s = 900;  ///< mission-time limit
   int domain_a = 60;        ///< distributed mode
   std::string bin_dir;      ///< where the executables are (distributed); default: next to this one
+  /// The workcell's link-loss watchdog [s] (0: off); the station then pings every quarter of it.
+  double watchdog_s = 0;
+  std::string execution_log;  ///< the workcell's execution log ("": none)
 };
 
 /// @throws config::Error, std::invalid_argument or std::runtime_error naming the file or value at

@@ -33,6 +33,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
   run->add_option("--commands-out", args->options.commands_out, "Text of every uplinked stream");
   run->add_option("--max-time", args->options.max_time_s, "Mission-time limit [s]")
       ->check(CLI::PositiveNumber);
+  run->add_option("--watchdog", args->options.watchdog_s,
+                  "The workcell holds the robot after this many seconds without the station (0: off); "
+                  "the station pings every quarter of it")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--exec-log", args->options.execution_log, "The workcell's execution log (appended)");
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,
