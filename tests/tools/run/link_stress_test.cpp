@@ -1,0 +1,130 @@
+// The live station and the workcell in one process over hard links (issue 19): heavy loss with
+// duplication, reordering and outages; an 80 bit/s acoustic modem; a link that goes silent; a
+// workcell restarted mid-task; thousands of commands. Short versions for CI; the long ones are
+// tools/experiments/link_stress.py and `teleprog soak` (docs/link_model.md, "Command transfer").
+#include "common/link_profile/link_profile.h"
+#include "common/scenario/scenario.h"
+#include "idl/dds/dds_endpoint.h"
+#include "operator_station/app/station_driver.h"
+#include "remote_workcell/app/execution_log.h"
+#include "remote_workcell/app/workcell_runner.h"
+#include "tools/run/rig.h"
+#include "tools/run/run.h"
+#include "tools/run/soak.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace teleprog::run {
+namespace {
+
+std::string scenario_path(const std::string& name) { return std::string(TELEPROG_SOURCE_DIR "/scenarios/") + name + ".yaml"; }
+std::string link_path(const std::string& name) { return std::string(TELEPROG_SOURCE_DIR "/configs/links/") + name + ".yaml"; }
+
+RunOptions options(const std::string& scenario, const std::string& link, std::uint64_t seed = 1) {
+  RunOptions o;
+  o.scenario = scenario_path(scenario);
+  o.link = link_path(link);
+  o.seed = seed;
+  o.max_time_s = 3600;
+  return o;
+}
+
+TEST(LinkStress, EveryLiveScenarioSucceedsOverHeavyLossDuplicationReorderingAndA60sOutage) {
+  // ~33 % loss each way, 10 % duplicated, reordered, down 10-70 s (configs/links/lossy_outage.yaml);
+  // one seed here, 20 per scenario in tools/experiments/link_stress.py.
+  for (const char* s : {"table_slide", "corner_slide", "tumble", "push_with_block", "peg_in_hole",
+                        "pick_and_place", "push_along_wall"}) {
+    const auto r = run_scenario(options(s, "lossy_outage"));
+    EXPECT_TRUE(r.summary.success) << s << ": " << r.summary.failure_reason;
+  }
+}
+
+TEST(LinkStress, At80BitPerSecondTheDefaultScenarioSendsAtMost1Point2TimesTheBytesOfItsStreams) {
+  const auto profile = link::load_profile(link_path("acoustic_80bps"));
+  const auto s = scenario::load_scenario(scenario_path("table_slide"));
+  auto station = station::make_station(s, std::nullopt,
+                                       station::options_for("teleprogramming", profile, &dds::link_frame_size));
+  InProcessRig rig(s, profile, *station);
+  ASSERT_TRUE(rig.run(3600));
+  const auto summary = station->summary();
+  EXPECT_TRUE(summary.success) << summary.failure_reason;
+  const auto& st = summary.stats;
+  EXPECT_LE(static_cast<double>(st.uplink_bytes), 1.2 * static_cast<double>(st.stream_bytes))
+      << st.uplink_bytes << " B up for " << st.stream_bytes << " B of streams, " << st.retransmissions
+      << " retransmissions";
+  // Set by the link's rate, not by resends: ~2.2 s of propagation per round trip against ~10 s
+  // per 100 bytes each way (the 80 bit/s baseline protocol took 686 s and 124 resends).
+  EXPECT_LT(summary.task_time_s.value_or(1e9), 200.0);
+}
+
+TEST(LinkStress, AWorkcellThatLosesTheLinkHoldsAndTheLiveSessionRecoversAfterTheOperatorsResume) {
+  // Both ways down for 15 s from 6 s: the workcell's 4 s watchdog holds the robot mid-task.
+  const std::string path = TELEPROG_BINARY_DIR "/link_stress_outage.yaml";
+  std::ofstream(path) << "name: outage15\nuplink:\n  delay_s: 1.28\n  bandwidth_bps: 2.0e6\n"
+                         "  outages: [{start_s: 6, duration_s: 15}]\ndownlink:\n  delay_s: 1.28\n"
+                         "  bandwidth_bps: 2.0e6\n  outages: [{start_s: 6, duration_s: 15}]\n";
+  const auto profile = link::load_profile(path);
+  const auto s = scenario::load_scenario(scenario_path("table_slide"));
+  auto o = station::options_for("teleprogramming", profile, &dds::link_frame_size);
+  o.supervisor.heartbeat_s = 1.0;
+  auto station = station::make_station(s, std::nullopt, o);
+  RigOptions rig_options;
+  rig_options.watchdog_s = 4.0;
+  InProcessRig rig(s, profile, *station, rig_options);
+  ASSERT_TRUE(rig.run(600));
+  EXPECT_TRUE(station->summary().success) << station->summary().failure_reason;
+  ASSERT_EQ(rig.errors().size(), 1u);
+  EXPECT_NE(rig.errors()[0].reason.find("link lost"), std::string::npos) << rig.errors()[0].reason;
+  EXPECT_EQ(station->summary().stats.recoveries, 1u);
+  std::remove(path.c_str());
+}
+
+TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesNoneTwice) {
+  const std::string log = TELEPROG_BINARY_DIR "/link_stress_restart.log";
+  std::remove(log.c_str());
+  const auto profile = link::load_profile(link_path("earth_moon"));
+  const auto s = scenario::load_scenario(scenario_path("table_slide"));
+  auto station = station::make_station(s, std::nullopt,
+                                       station::options_for("teleprogramming", profile, &dds::link_frame_size));
+  RigOptions rig_options;
+  rig_options.execution_log = log;
+  InProcessRig rig(s, profile, *station, rig_options);
+  // At 7 s the slide along the table is executing: the restart interrupts it, the station rolls
+  // back and restarts the slide. (At 6 s it interrupts the first guarded Move, which covers both
+  // the plan's move_to and its approach; the restarted arm is back at the start pose and the
+  // scripted approach, restarted from there, runs out of its 5 cm: a limit of the recovery's
+  // restart step, not of the transfer; see the issue 19 note.)
+  ASSERT_FALSE(rig.run(7.0)) << "mid-task";
+  rig.restart_workcell();
+  ASSERT_TRUE(rig.run(600));
+  EXPECT_TRUE(station->summary().success) << station->summary().failure_reason;
+  ASSERT_EQ(rig.errors().size(), 1u) << "the restart interrupted a command";
+  EXPECT_NE(rig.errors()[0].reason.find("restart"), std::string::npos) << rig.errors()[0].reason;
+  const workcell::ExecutionReplay replay = workcell::replay_execution_log(log);
+  EXPECT_EQ(replay.boots, 2);
+  for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
+  // Every command the station counts as done was done at the workcell, once.
+  for (const auto& c : station->commands()) {
+    if (c.state != supervisor::CommandState::kDone) continue;
+    ASSERT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
+    EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
+  }
+  std::remove(log.c_str());
+}
+
+TEST(LinkStress, FourHundredCommandsOverHeavyLossAndOutagesAreEachExecutedExactlyOnce) {
+  SoakOptions o;
+  o.commands = 400;  // `teleprog soak --commands 10000` for the long run
+  const SoakResult r = run_soak(o);
+  EXPECT_TRUE(r.station_done);
+  EXPECT_EQ(r.lost, 0u);
+  EXPECT_EQ(r.executed_twice, 0u);
+  EXPECT_EQ(r.executed_once, r.commands);
+  EXPECT_GT(r.retransmissions, 0u) << "the link did lose messages";
+}
+
+}  // namespace
+}  // namespace teleprog::run
