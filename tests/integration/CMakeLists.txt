@@ -17,3 +17,9 @@ add_test(NAME distributed_and_in_process_runs_agree_on_task_time
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(distributed_and_in_process_runs_agree_on_task_time PROPERTIES
   LABELS integration RUN_SERIAL TRUE TIMEOUT 400)
+# A short distributed soak (issue 19): the three processes over a faulty link, checked on the workcell's log.
+add_test(NAME distributed_soak_executes_every_command_exactly_once
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/soak_distributed_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domain 144)
+set_tests_properties(distributed_soak_executes_every_command_exactly_once PROPERTIES
+  LABELS integration TIMEOUT 420)
