@@ -20,17 +20,22 @@ double initial_retransmit_timeout_s(double round_trip_s) {
   return 2.0 * round_trip_s + 2.0;
 }
 
+SenderConfig sender_config_for(double initial_rto_s, LinkRate link, const std::string& what) {
+  if (!(initial_rto_s > 0) || !std::isfinite(initial_rto_s)) {
+    throw std::invalid_argument(what + ": must be finite and > 0 s, got " + std::to_string(initial_rto_s));
+  }
+  SenderConfig c;
+  c.rtt.initial_rto_s = initial_rto_s;
+  c.rtt.max_rto_s = std::max(c.rtt.max_rto_s, initial_rto_s);
+  c.link = link;
+  return c;
+}
+
 namespace {
 
 SenderConfig fixed_timeout(double retransmit_timeout_s) {
-  if (!(retransmit_timeout_s > 0) || !std::isfinite(retransmit_timeout_s)) {
-    throw std::invalid_argument("CommandSender: retransmit timeout must be > 0 s, got " +
-                                std::to_string(retransmit_timeout_s));
-  }
-  SenderConfig c;
-  c.rtt.initial_rto_s = retransmit_timeout_s;
-  c.rtt.min_rto_s = std::min(c.rtt.min_rto_s, retransmit_timeout_s);
-  c.rtt.max_rto_s = std::max(c.rtt.max_rto_s, retransmit_timeout_s);
+  SenderConfig c = sender_config_for(retransmit_timeout_s, {}, "CommandSender: retransmit timeout");
+  c.rtt.min_rto_s = std::min(c.rtt.min_rto_s, retransmit_timeout_s);  // a fixed timeout: no floor above it
   return c;
 }
 

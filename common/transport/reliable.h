@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace teleprog::transport {
@@ -52,6 +53,11 @@ struct SenderConfig {
   /// Transmitter time a new message may find queued ahead of it at the link [s].
   double max_backlog_s = 0.5;
 };
+
+/// A sender over `link` whose first timeout (before any measured round trip) is `initial_rto_s`;
+/// the timeout's cap rises to it when it is above the default cap.
+/// @throws std::invalid_argument naming `what` unless initial_rto_s is finite and > 0.
+SenderConfig sender_config_for(double initial_rto_s, LinkRate link, const std::string& what);
 
 /// Station side. Keeps every sent stream message until all its commands are acknowledged.
 class CommandSender {

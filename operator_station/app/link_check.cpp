@@ -9,12 +9,7 @@ namespace teleprog::station {
 namespace {
 
 transport::SenderConfig sender_config(const LinkCheckConfig& c) {
-  transport::CommandSender fixed(c.retransmit_timeout_s);  // validates the timeout
-  transport::SenderConfig s;
-  s.rtt.initial_rto_s = c.retransmit_timeout_s;
-  s.rtt.max_rto_s = std::max(s.rtt.max_rto_s, c.retransmit_timeout_s);
-  s.link = c.uplink;
-  return s;
+  return transport::sender_config_for(c.retransmit_timeout_s, c.uplink, "LinkCheckConfig.retransmit_timeout_s");
 }
 
 }  // namespace

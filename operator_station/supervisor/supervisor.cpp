@@ -59,15 +59,7 @@ bool is_elementary_motion(lang::Op op) {
 namespace {
 
 transport::SenderConfig sender_config(const SupervisorConfig& c) {
-  if (!(c.retransmit_timeout_s > 0) || !std::isfinite(c.retransmit_timeout_s)) {
-    throw std::invalid_argument("SupervisorConfig.retransmit_timeout_s: must be finite and > 0, got " +
-                                std::to_string(c.retransmit_timeout_s));
-  }
-  transport::SenderConfig s;
-  s.rtt.initial_rto_s = c.retransmit_timeout_s;
-  s.rtt.max_rto_s = std::max(s.rtt.max_rto_s, c.retransmit_timeout_s);
-  s.link = c.uplink;
-  return s;
+  return transport::sender_config_for(c.retransmit_timeout_s, c.uplink, "SupervisorConfig.retransmit_timeout_s");
 }
 
 }  // namespace
