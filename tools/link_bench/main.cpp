@@ -5,8 +5,12 @@
 //  2. Throughput: messages offered faster than a configured bandwidth; reports achieved /
 //     configured bit rate over the delivered messages.
 // Run inside scripts/netns-run (scripts/bench does). Prints one line per figure.
+// LINK_BENCH_STATS_DIR=DIR keeps the emulator's per-message CSV (link_<domain>.csv: offered and
+// due times) and this side's stamps (bench_<domain>.csv: sent and received), to see which hop
+// the delay error comes from.
 #include "common/runtime/runtime.h"
 #include "common/time/clock.h"
+#include "common/transport/link_frame.h"
 #include "idl/dds/dds_endpoint.h"
 
 #include <CLI/CLI.hpp>
@@ -85,7 +89,6 @@ tp::transport::CommandStream make_message(std::uint64_t seq, double now_s, std::
 struct Run {
   std::vector<Arrival> arrivals;
   std::size_t sent = 0;
-  std::size_t message_bytes = 0;
 };
 
 Run run(const std::string& bin, const std::string& dds_profile, const std::string& link_yaml,
@@ -125,16 +128,16 @@ Run run(const std::string& bin, const std::string& dds_profile, const std::strin
     throw std::runtime_error("emulator not reachable");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  result.message_bytes = tp::dds::link_frame_size(make_message(1, 0, padding));  // as charged
   const double start_s = clock.now_s();
   const double period_s = 1.0 / rate_hz;
   for (std::uint64_t seq = 1;; ++seq) {
     const double due_s = start_s + static_cast<double>(seq - 1) * period_s;
     if (due_s - start_s >= duration_s) break;
-    while (clock.now_s() < due_s) {
-      const double left_s = due_s - clock.now_s();
-      if (left_s > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(left_s - 0.001));
-    }
+    // Sleep to the due time, never spin: this thread runs SCHED_FIFO, and spinning out the last
+    // 1-2 ms of every period took a whole core at 1000 msg/s from the emulator it measures (two
+    // cores here), which showed as the emulator's delay error (issue 19, item 10).
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(due_s))));
     sender.publish(make_message(seq, clock.now_s(), padding));
     ++result.sent;
   }
@@ -144,6 +147,17 @@ Run run(const std::string& bin, const std::string& dds_profile, const std::strin
   waitpid(emulator, &status, 0);
   std::remove(profile_path.c_str());
   std::lock_guard<std::mutex> lock(mutex);
+  if (const char* stats = std::getenv("LINK_BENCH_STATS_DIR")) {
+    // This side's stamps, to split the error against the emulator's (offered, due) in its CSV.
+    std::ofstream csv(std::string(stats) + "/bench_" + std::to_string(domain_a) + ".csv");
+    csv << "sequence,sent_s,received_s\n";
+    char row[96];
+    for (const auto& a : result.arrivals) {
+      std::snprintf(row, sizeof(row), "%llu,%.6f,%.6f\n", static_cast<unsigned long long>(a.seq), a.sent_s,
+                    a.received_s);
+      csv << row;
+    }
+  }
   return result;
 }
 
@@ -198,13 +212,20 @@ int main(int argc, char** argv) {
       std::printf("throughput at %.0f bit/s: too few deliveries (%zu)\n", c.bandwidth_bps, r.arrivals.size());
       continue;
     }
-    // Back-to-back deliveries: (n - 1) messages' wire bits between the first and last arrival.
+    // Back-to-back deliveries: the wire bits of every message after the first arrival, between the
+    // first and the last arrival, each charged as the emulator charges it (a slow link's compact
+    // frame; varint sequence numbers and send times make the sizes differ message to message).
+    const auto format = tp::transport::frame_format_for(c.bandwidth_bps);
     const double span_s = r.arrivals.back().received_s - r.arrivals.front().received_s;
-    const double bits = static_cast<double>(r.arrivals.size() - 1) * 8.0 *
-                        static_cast<double>(r.message_bytes + framing);
-    std::printf("throughput at %9.0f bit/s: %zu msgs of %zu+%zu bytes delivered, achieved %.1f bit/s, "
+    double bits = 0;
+    for (std::size_t i = 1; i < r.arrivals.size(); ++i) {
+      const auto& a = r.arrivals[i];
+      bits += 8.0 * static_cast<double>(tp::dds::link_frame_bytes(make_message(a.seq, a.sent_s, c.padding), format) + framing);
+    }
+    const std::size_t message_bytes = tp::dds::link_frame_bytes(make_message(1, 0, c.padding), format);
+    std::printf("throughput at %9.0f bit/s: %zu msgs of ~%zu+%zu bytes delivered, achieved %.1f bit/s, "
                 "ratio %.4f\n",
-                c.bandwidth_bps, r.arrivals.size(), r.message_bytes, framing, bits / span_s,
+                c.bandwidth_bps, r.arrivals.size(), message_bytes, framing, bits / span_s,
                 bits / span_s / c.bandwidth_bps);
   }
   return 0;
