@@ -48,6 +48,7 @@ struct Settings {
   std::uint64_t seed = 1;
   double operator_speed_m_per_s = 0.05;
   tp::ui::UiOptions ui;  // --ui and its flags (add_ui_flags)
+  double heartbeat_s = 0;
 };
 
 /// What the flags name, loaded and checked before anything starts.
@@ -74,6 +75,17 @@ void add_flags(CLI::App& app, Settings& s) {
   app.add_option("--seed", s.seed, "Run seed recorded in the report")->check(tp::runtime::non_negative_integer());
   app.add_option("--operator-speed", s.operator_speed_m_per_s, "Operator pace in the virtual world [m/s]")
       ->check(tp::runtime::positive_number());
+  app.add_option("--heartbeat", s.heartbeat_s,
+                 "Ping the workcell after this many seconds without another message (its --watchdog; 0: off)")
+      ->check(tp::runtime::non_negative_number());
+}
+
+/// The station's options for the link in use, with the heartbeat that keeps the workcell's
+/// watchdog quiet.
+tp::station::StationOptions station_options(const Settings& s, const Inputs& in) {
+  auto options = tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size);
+  options.supervisor.heartbeat_s = s.heartbeat_s;
+  return options;
 }
 
 // ---- the browser display (issue 17): --ui and its flags (operator_station/ui/ui_flags.h) ----
@@ -86,7 +98,7 @@ std::optional<tp::ui::UiRun> start_display(const Settings& s, const Inputs& in) 
   tp::link::LinkProfile link;
   if (in.link) link = *in.link;
   else link.name = "(no --link given)";
-  auto run = tp::ui::start_ui(*in.scenario, tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size), link, s.ui);
+  auto run = tp::ui::start_ui(*in.scenario, station_options(s, in), link, s.ui);
   std::printf("the station's display: open %s in a browser\n", run.server->url().c_str());
   std::fflush(stdout);
   return run;
@@ -154,13 +166,15 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
     if (!commands) throw std::runtime_error("cannot write '" + s.commands_out + "'");
   }
   std::uint64_t downlink_bytes = 0;
+  const auto downlink_format = in.link ? tp::transport::frame_format_for(in.link->downlink.bandwidth_bps)
+                                       : tp::transport::FrameFormat::kFull;
   std::optional<tp::transport::WorkcellState> last_state;
   const double start_s = clock.now_s();
   while (!tp::runtime::should_stop(s.process, start_s, clock.now_s()) && !station.done()) {
     for (const auto& message : endpoint.take()) {
       arrivals.record(message, clock.now_s());
       if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
-        downlink_bytes += tp::dds::link_frame_size(message);
+        downlink_bytes += tp::dds::link_frame_bytes(message, downlink_format);
       }
       if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
       if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
@@ -247,10 +261,11 @@ int main(int argc, char** argv) {
   std::optional<tp::ui::UiRun> display;
   try {
     in = load_inputs(s);
+    if (in.link) s.check.uplink = {in.link->uplink.bandwidth_bps, in.link->uplink.framing_overhead_bytes};
     display = start_display(s, in);
     if (!display && (in.program || in.scenario)) {
       station = tp::station::make_station(in.scenario ? *in.scenario : tp::scenario::Scenario{}, in.program,
-                                          tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size));
+                                          station_options(s, in));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "operator_station: %s\n", e.what());

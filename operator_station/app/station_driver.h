@@ -29,7 +29,7 @@ struct Scenario;
 namespace teleprog::station {
 
 /// A generous size of a workcell error report on the link (a score of objects) [bytes].
-inline constexpr double kErrorReportBytes = 2048;
+inline constexpr std::size_t kErrorReportBytes = 2048;
 
 struct StationOptions {
   supervisor::SupervisorConfig supervisor;
@@ -45,9 +45,10 @@ struct StationOptions {
 };
 
 /// The options for a run with `policy` ("teleprogramming" or "move-and-wait") over `link` (none:
-/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count). Over a
-/// link with a bandwidth limit the wait for an error report adds the time a report of
-/// kErrorReportBytes takes to serialise on the downlink.
+/// the default timeouts), counting uplink bytes with `wire_size` (the link's byte count of a full
+/// frame; a slow uplink's compact frames are counted as the gateway charges them). Over a link
+/// with a bandwidth limit the waits for an error report (kErrorReportBytes) and an environment
+/// answer add their serialisation on the downlink.
 /// @throws std::invalid_argument naming an unknown policy.
 StationOptions options_for(const std::string& policy, const std::optional<link::LinkProfile>& link,
                            std::function<std::size_t(const transport::Message&)> wire_size);

@@ -51,6 +51,7 @@ class UiStation final : public station::Station {
   void receive(const transport::Message& m, double now_s) override { inner_->receive(m, now_s); }
   std::vector<transport::Message> tick(double now_s) override;
   bool done() const override { return inner_->done(); }
+  std::optional<double> next_event_s(double now_s) const override { return inner_->next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return inner_->summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return inner_->commands(); }
   std::vector<station::SentStream> take_streams() override { return inner_->take_streams(); }

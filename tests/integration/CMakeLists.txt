@@ -34,3 +34,10 @@ add_test(NAME three_hosts_run_the_default_scenario_through_the_emulator_gateway
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 84 85)
 set_tests_properties(three_hosts_run_the_default_scenario_through_the_emulator_gateway PROPERTIES
   LABELS integration TIMEOUT 300)
+
+# A short distributed soak (issue 19): the three processes over a faulty link, checked on the workcell's log.
+add_test(NAME distributed_soak_executes_every_command_exactly_once
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/soak_distributed_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domain 144)
+set_tests_properties(distributed_soak_executes_every_command_exactly_once PROPERTIES
+  LABELS integration TIMEOUT 420)

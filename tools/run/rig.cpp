@@ -5,6 +5,7 @@
 #include "common/time/clock.h"
 #include "idl/dds/dds_endpoint.h"
 #include "link_emulator/link/in_memory_link.h"
+#include "remote_workcell/app/link_settings.h"
 #include "remote_workcell/app/workcell_runner.h"
 #include "remote_workcell/sim/workcell_sim.h"
 
@@ -12,30 +13,35 @@
 #include <chrono>
 #include <thread>
 #include <cmath>
+#include <stdexcept>
 
 namespace teleprog::run {
+namespace {
 
-double state_period_s(const link::LinkProfile& p) {
-  // Sparse state (§4.8) must leave the downlink to statuses: at most a fifth of a slow link's
-  // bandwidth (a state message is ~230 B on the wire), and never more often than 2 Hz.
-  constexpr double kStateBits = 8.0 * (230 + 16);
-  if (p.downlink.bandwidth_bps <= 0) return 0.5;
-  return std::max(0.5, 5.0 * kStateBits / p.downlink.bandwidth_bps);
+transport::DownlinkQueueConfig downlink_queue_config(const link::LinkProfile& profile) {
+  const transport::FrameFormat format = link::link_frame_format(profile, transport::Direction::kDownlink);
+  return workcell::downlink_queue_config(
+      profile, [format](const transport::Message& m) { return dds::link_frame_bytes(m, format); });
 }
+
+}  // namespace
 
 struct InProcessRig::Parts {
   Parts(const link::LinkProfile& profile, std::uint64_t seed)
-      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size) {}
+      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size), downlink(downlink_queue_config(profile)) {}
   time::SimulatedClock clock;
   link::InMemoryLink channel;
+  transport::DownlinkQueue downlink;  // the workcell's side of the downlink
 };
 
 namespace {
 
-workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile) {
-  workcell::RunnerOptions o;
+workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::LinkProfile& profile,
+                                       const RigOptions& rig) {
+  workcell::RunnerOptions o = workcell::runner_options_for(profile);
   if (s.robot.initial_given) o.q0 = s.robot.q0;
-  o.state_period_s = state_period_s(profile);
+  o.watchdog_s = rig.watchdog_s;
+  o.execution_log = rig.execution_log;
   return o;
 }
 
@@ -48,18 +54,30 @@ InProcessRig::InProcessRig(const scenario::Scenario& scenario, const link::LinkP
       options_(std::move(options)),
       parts_(std::make_unique<Parts>(profile, options_.seed)),
       workcell_(std::make_unique<workcell::WorkcellRunner>(scenario, scenario.robot.model,
-                                                           runner_options(scenario, profile))) {}
+                                                           runner_options(scenario, profile, options_))) {}
 
 InProcessRig::~InProcessRig() = default;
 
 double InProcessRig::now_s() const { return parts_->clock.now_s(); }
+
+void InProcessRig::restart_workcell() {
+  if (options_.execution_log.empty()) throw std::logic_error("restart_workcell: the rig has no execution log");
+  const link::LinkProfile& profile = parts_->channel.link().profile();
+  workcell_.reset();  // the old process and what it had not sent
+  parts_->downlink = transport::DownlinkQueue(downlink_queue_config(profile));
+  workcell_ = std::make_unique<workcell::WorkcellRunner>(scenario_, scenario_.robot.model,
+                                                         runner_options(scenario_, profile, options_));
+  // The new process's clock starts at 0; the link's mission time goes on from where it is.
+  restart_offset_s_ = parts_->clock.now_s();
+}
 
 bool InProcessRig::tick() {
   transport::Endpoint& to_station = parts_->channel.station();
   transport::Endpoint& to_workcell = parts_->channel.workcell();
   const double now_s = parts_->clock.now_s();
   for (const auto& m : to_station.take()) {
-    downlink_bytes_ += dds::link_frame_size(m);
+    downlink_bytes_ += dds::link_frame_bytes(m, link::link_frame_format(parts_->channel.link().profile(),
+                                                                        transport::Direction::kDownlink));
     // As the station process does: start once a workcell state came through the link.
     link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
     station_.receive(m, now_s);
@@ -73,11 +91,13 @@ bool InProcessRig::tick() {
     }
     if (auto e = station_.take_error()) errors_.push_back(std::move(*e));
   }
+  transport::DownlinkQueue& downlink = parts_->downlink;
   for (const auto& m : to_workcell.take()) {
-    for (const auto& reply : workcell_->on_message(m)) to_workcell.publish(reply);
+    for (auto& reply : workcell_->on_message(m)) downlink.push(std::move(reply), now_s);
   }
-  for (const auto& m : workcell_->step(workcell_->physics_dt_s())) to_workcell.publish(m);
-  parts_->clock.advance_to(workcell_->time_s());
+  for (auto& m : workcell_->step(workcell_->physics_dt_s())) downlink.push(std::move(m), now_s);
+  for (const auto& m : downlink.take(now_s)) to_workcell.publish(m);
+  parts_->clock.advance_to(restart_offset_s_ + workcell_->time_s());
   return false;
 }
 

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -28,6 +29,10 @@ namespace teleprog::run {
 
 struct RigOptions {
   std::uint64_t seed = 1;  ///< the link's draws
+  /// The workcell's link-loss watchdog [s] (workcell::RunnerOptions::watchdog_s; 0: off).
+  double watchdog_s = 0.0;
+  /// The workcell's execution log (workcell::RunnerOptions::execution_log; "": none).
+  std::string execution_log;
   /// Called with every stream the station submits (for --commands-out).
   std::function<void(const station::SentStream&)> on_stream;
   /// Paced: the simulated clock advances no faster than the wall clock, so that a person can
@@ -40,10 +45,6 @@ struct RigOptions {
   /// the same events at the same ticks, the resting physics left as it is.
   bool jump_idle = false;
 };
-
-/// The workcell's state period for a link: sparse enough to leave a slow downlink to the
-/// statuses (at most a fifth of its bandwidth), never faster than 2 Hz.
-double state_period_s(const link::LinkProfile& profile);
 
 class InProcessRig {
  public:
@@ -65,6 +66,10 @@ class InProcessRig {
   /// Physics steps jumped over so far (RigOptions::jump_idle).
   std::int64_t jumped_steps() const { return jumped_steps_; }
   const workcell::WorkcellRunner& workcell() const { return *workcell_; }
+  /// The workcell process restarts now: a new runner on the same execution log (needs one) takes
+  /// over the link; what the old one had not yet handed the link is lost with it.
+  /// @throws std::logic_error without an execution log.
+  void restart_workcell();
   /// Every remote error the station took, in order.
   const std::vector<supervisor::RemoteError>& errors() const { return errors_; }
 
@@ -87,6 +92,7 @@ class InProcessRig {
   std::vector<supervisor::RemoteError> errors_;
   std::uint64_t downlink_bytes_ = 0;
   bool link_up_ = false;
+  double restart_offset_s_ = 0;  // mission time at the workcell's last restart (its clock starts at 0)
   double wall_s_ = 0;
   double next_link_stats_s_ = 0;
   std::uint64_t link_stats_seq_ = 1;

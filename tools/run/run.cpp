@@ -26,10 +26,14 @@ extern char** environ;
 namespace teleprog::run {
 namespace {
 
+/// The station's heartbeat for a workcell watchdog: four pings within its silence.
+double heartbeat_for(double watchdog_s) { return watchdog_s / 4; }
+
 RunOutcome in_process(const RunOptions& o, const scenario::Scenario& scenario,
                       const std::optional<lang::Program>& program, const link::LinkProfile& profile) {
   station::StationOptions options = station::options_for(o.policy, profile, &dds::link_frame_size);
   if (o.max_recoveries) options.max_recoveries = *o.max_recoveries;
+  options.supervisor.heartbeat_s = heartbeat_for(o.watchdog_s);
   std::optional<ui::UiRun> display;
   std::unique_ptr<station::Station> made;
   if (o.ui.enabled) {
@@ -43,6 +47,8 @@ RunOutcome in_process(const RunOptions& o, const scenario::Scenario& scenario,
   RigOptions rig_options;
   rig_options.seed = o.seed;
   rig_options.jump_idle = o.jump_idle;
+  rig_options.watchdog_s = o.watchdog_s;
+  rig_options.execution_log = o.execution_log;
   rig_options.paced = o.ui.enabled;  // a person works at wall-clock time
   rig_options.link_stats_period_s = o.ui.enabled ? 1.0 : 0.0;  // as the link emulator's default
   if (!o.commands_out.empty()) {
@@ -101,6 +107,7 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
                            std::to_string(o.seed), "--report", report_path, "--log-level", "warn", "--rt-priority",
                            "20", "--duration", std::to_string(o.max_time_s)});
   if (!o.commands_out.empty()) args.insert(args.end(), {"--commands-out", o.commands_out});
+  if (o.watchdog_s > 0) args.insert(args.end(), {"--heartbeat", std::to_string(heartbeat_for(o.watchdog_s))});
   if (o.ui.enabled) {
     args.insert(args.end(), {"--ui", "--ui-port", std::to_string(o.ui.port), "--ui-address", o.ui.address, "--operator",
                              o.ui.operator_kind, "--input", o.ui.input});
@@ -109,17 +116,18 @@ std::vector<std::string> station_command(const RunOptions& o, const std::string&
   return with_security(o, std::move(args));
 }
 
-station::RunReport distributed(const RunOptions& o, const std::string& program_path, const std::string& link_path,
-                               const link::LinkProfile& profile) {
+station::RunReport distributed(const RunOptions& o, const std::string& program_path, const std::string& link_path) {
   const std::string bin = o.bin_dir.empty() ? runtime::executable_dir() : o.bin_dir;
   const std::string a = std::to_string(o.domain_a), b = std::to_string(o.domain_a + 1);
   const std::string report_path = "/tmp/teleprog_run_" + std::to_string(getpid()) + ".json";
   const pid_t emulator = spawn(with_security(o, {bin + "/link_emulator", "--profile", link_path, "--domain-a", a,
                                                  "--domain-b", b, "--seed", std::to_string(o.seed), "--log-level",
                                                  "warn", "--rt-priority", "20"}));
-  const pid_t remote = spawn(with_security(o, {bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b,
-                                               "--state-rate", std::to_string(1.0 / state_period_s(profile)),
-                                               "--log-level", "warn", "--rt-priority", "20"}));
+  std::vector<std::string> remote_args = {bin + "/remote_workcell", "--scenario", o.scenario, "--domain", b,
+                                          "--link", link_path, "--log-level", "warn", "--rt-priority", "20"};
+  if (o.watchdog_s > 0) remote_args.insert(remote_args.end(), {"--watchdog", std::to_string(o.watchdog_s)});
+  if (!o.execution_log.empty()) remote_args.insert(remote_args.end(), {"--exec-log", o.execution_log});
+  const pid_t remote = spawn(with_security(o, std::move(remote_args)));
   const pid_t station_pid = spawn(station_command(o, bin, a, program_path, link_path, report_path));
   int status = 0;
   waitpid(station_pid, &status, 0);

@@ -47,6 +47,9 @@ struct RunOptions {
   ui::UiOptions ui;
   /// Called with the display's URL once its server listens (in-process).
   std::function<void(const std::string& url)> on_ui_ready;
+  /// The workcell's link-loss watchdog [s] (0: off); the station then pings every quarter of it.
+  double watchdog_s = 0;
+  std::string execution_log;  ///< the workcell's execution log ("": none)
 };
 
 /// What a run of a scenario reads, before anything starts.

@@ -53,6 +53,11 @@ teleprog::cli::Registrar reg("run", [](CLI::App& app) {
       ->check(teleprog::runtime::non_negative_integer());
   run->add_flag("--jump-idle", args->options.jump_idle,
                 "In-process: jump the simulated clock over idle time (docs/experiments.md)");
+  run->add_option("--watchdog", args->options.watchdog_s,
+                  "The workcell holds the robot after this many seconds without the station (0: off); "
+                  "the station pings every quarter of it")
+      ->check(teleprog::runtime::non_negative_number());
+  run->add_option("--exec-log", args->options.execution_log, "The workcell's execution log (appended)");
   run->add_option("--domain", args->options.domain_a, "Distributed: DDS domain A (B = A + 1)")
       ->check(CLI::Range(0, 231));
   run->add_option("--log-level", args->log_level,

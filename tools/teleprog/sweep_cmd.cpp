@@ -4,6 +4,7 @@
 // (docs/experiments.md; the logic is tools/sweep)
 #include "common/log/log.h"
 #include "common/runtime/runtime.h"
+#include "common/runtime/cli.h"
 #include "tools/sweep/sweep.h"
 #include "tools/teleprog/command_registry.h"
 
@@ -58,11 +59,11 @@ teleprog::cli::Registrar reg("sweep", [](CLI::App& app) {
   auto* sweep = app.add_subcommand("sweep", "Delay-sweep experiments: a grid of runs in parallel into DIR/results.csv");
   sweep->add_option("--config", args->options.config, "Sweep config (configs/experiments/*.yaml)");
   sweep->add_option("--out", args->options.out_dir, "Output folder DIR (resumes what it already holds)");
-  sweep->add_option("--jobs", args->options.jobs, "Runs at once (default: the cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--jobs", args->options.jobs, "Runs at once (default: the cores)")->check(teleprog::runtime::positive_number());
   args->options.jobs = default_jobs();
   sweep->add_option("--shard", args->shard, "Run the K-th of N interleaved slices of the grid (K/N)");
   sweep->add_option("--run-timeout", args->options.run_timeout_s, "Kill a run after this long, wall clock [s] (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(teleprog::runtime::non_negative_number());
   auto* merge = sweep->add_subcommand("merge", "Join sweep folders (shards) into one");
   merge->add_option("dirs", args->merge_dirs, "Sweep folders")->required();
   merge->add_option("--out", args->merge_out, "The joined folder")->required();

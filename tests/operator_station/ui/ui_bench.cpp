@@ -44,6 +44,7 @@ class TimedStation final : public station::Station {
     return out;
   }
   bool done() const override { return inner_.done(); }
+  std::optional<double> next_event_s(double now_s) const override { return inner_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return inner_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return inner_.commands(); }
   std::vector<station::SentStream> take_streams() override { return inner_.take_streams(); }
