@@ -100,6 +100,9 @@ class WorkcellRunner {
   bool at_rest() const;
   /// Mission time at which step() emits the next WorkcellState (once time_s() reaches it).
   double next_state_s() const { return next_state_s_; }
+  /// The first time at which step() does something of its own while at rest: the next
+  /// WorkcellState, the repeat of an unanswered failure, the watchdog's trip.
+  double next_own_event_s() const;
   /// Advances the clock by `steps` physics steps without simulating them, for a workcell
   /// at_rest(): only the sensor noise is drawn as the steps would draw it, so the readings after
   /// the jump are those of a stepped run. Nothing is emitted (the caller stops before the next

@@ -33,6 +33,13 @@ bool WorkcellRunner::at_rest() const {
   return true;
 }
 
+double WorkcellRunner::next_own_event_s() const {
+  double next = next_state_s_;
+  if (failure_ && options_.failure_repeat_s > 0) next = std::min(next, failure_->next_s);
+  if (options_.watchdog_s > 0 && !link_lost_) next = std::min(next, last_uplink_s_ + options_.watchdog_s);
+  return next;
+}
+
 void WorkcellRunner::skip_steps(long steps) {
   for (long i = 0; i < steps; ++i) {
     // What an idle step() reads from the noisy sensor: observe() and the controller's input.

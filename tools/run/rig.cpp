@@ -105,9 +105,12 @@ void InProcessRig::jump_idle(double max_time_s) {
   if (!options_.jump_idle || !workcell_->at_rest()) return;
   const double now_s = parts_->clock.now_s();
   const double dt_s = workcell_->physics_dt_s();
-  const double until_s =
-      idle_until_s(parts_->channel.next_delivery_time(), link_up_ ? station_.next_event_s(now_s) : std::nullopt,
-                   workcell_->next_state_s(), dt_s, max_time_s);
+  std::optional<double> link_next_s = parts_->channel.next_delivery_time();
+  if (const auto release_s = parts_->downlink.next_release_s()) {  // the workcell's sends, paced to the link
+    link_next_s = link_next_s ? std::min(*link_next_s, *release_s) : *release_s;
+  }
+  const double until_s = idle_until_s(link_next_s, link_up_ ? station_.next_event_s(now_s) : std::nullopt,
+                                      workcell_->next_own_event_s(), dt_s, max_time_s);
   const std::int64_t ticks = idle_ticks(std::llround(now_s / dt_s), dt_s, until_s);
   if (ticks <= 0) return;
   workcell_->skip_steps(static_cast<long>(ticks));

@@ -246,7 +246,7 @@ RunOutcome run_scenario_outcome(const RunOptions& o) {
   if (o.mode == "in-process") {
     outcome = in_process(resolved, in.scenario, in.program, profile);
   } else {
-    outcome.report = distributed(resolved, in.program_path.value_or(""), link_path, profile);
+    outcome.report = distributed(resolved, in.program_path.value_or(""), link_path);
   }
   station::RunReport& report = outcome.report;
   report.scenario = o.scenario;
