@@ -64,8 +64,15 @@ plan:
     - label: touch the block's back face
       approach: {direction: [1, 0, 0], max_distance_m: 0.06}
       until: {contact_with: block}
-    - label: push it along the wall
+    - label: push it along the wall, decisively and in one go
       push: {direction: [1, 0, 0], distance_m: 0.08}
+      # At the input pipeline's top speed (0.1 m/s) the 8 cm take 0.8 s, so the whole push goes
+      # out in one stream (max_stream_s 2 s) and the remote pushes without stopping. At the
+      # default 0.05 m/s it took two streams: the remote (pushing at its own compliant-motion
+      # speed) finished the first, stood pressing the block and started again, and a restart
+      # from rest against the wall sometimes turned the block (up to 0.07 rad) and walked it
+      # 3 mm off the wall, depending on a few ms of timing.
+      speed_m_per_s: 0.1
     - label: pull back, decisively (pushing ends, then the finger leaves the block)
       move_to: {pose: {xyz_m: [0.69, -0.139, 0.2413], rpy_rad: [3.14159265358979, 0, 0]}}
       in_mode: slide

@@ -62,8 +62,13 @@ plan:
     - label: touch the block's back face with it
       approach: {direction: [1, 0, 0], max_distance_m: 0.08}
       until: {contact_with: block}
-    - label: push the block
+    - label: push the block, decisively
       push: {direction: [1, 0, 0], distance_m: 0.04}
+      # Decisive (0.1 m/s, the input pipeline's top speed): the held pusher stands pressed
+      # against the block for less time before the remote's push starts, and the push lands
+      # where the model has it more reliably (the pushed block's sideways slip, which the
+      # kinematic model cannot predict, seed §6.4.1, stays within 2.3 mm on the shipped links).
+      speed_m_per_s: 0.1
     - label: pull back, decisively (pushing ends, then the pusher leaves the block)
       move_to: {pose: {xyz_m: [0.60, -0.15, 0.2455], rpy_rad: [3.14159265358979, 0, 0]}}
       in_mode: slide
