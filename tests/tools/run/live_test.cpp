@@ -290,7 +290,9 @@ TEST(LiveScenarios, PushAlongWallPushesTheTrueBlockEightCentimetresAlongTheWall)
     ASSERT_EQ(block.object, "block") << link;
     // From its true x = 0.668 pushed 8 cm (3 mm: the finger's lag and the release), still by the
     // wall (centre 0.025 from its face at y = -0.20; 1 mm for the wall's friction turning it a
-    // little), on the table; the model within 3 mm of it.
+    // little), on the table; the model within 3 mm of it. The plan pushes in one stream (0.1 m/s):
+    // a push split in two restarts from rest against the wall and sometimes walks the block
+    // 2.8 mm off it (y -0.1722, 0.074 rad), which these bounds are meant to catch.
     EXPECT_NEAR(block.true_xyz_m[0], 0.668 + 0.08, 0.003) << link;
     EXPECT_NEAR(block.true_xyz_m[1], -0.175, 0.001) << link;
     EXPECT_NEAR(block.true_xyz_m[2], 0.095, 0.0005) << link;
@@ -325,7 +327,10 @@ TEST(LiveScenarios, PushWithBlockPushesTheTrueBlockWithAHeldBlock) {
     const auto& block = final_error(r, "block");
     ASSERT_EQ(block.object, "block") << link;
     // From its true x = 0.668 pushed 4 cm (the pusher's lag and the release: 3 mm), on the
-    // table, and where the model has it (3 mm).
+    // table, and where the model has it (3 mm: the kinematic model cannot predict the pushed
+    // block's sideways slip, seed §6.4.1; with the decisive 0.1 m/s push the error stayed within
+    // 2.3 mm over lan, earth_moon, seed_tau10 with delays and seeds varied, 3.3 mm at worst when
+    // the operator's tremor seed was varied too, 1 run in 96).
     EXPECT_NEAR(block.true_xyz_m[0], 0.668 + 0.04, 0.003) << link;
     EXPECT_NEAR(block.true_xyz_m[2], 0.095, 0.0005) << link;
     EXPECT_LT(block.position_error_m, 0.003) << link;
