@@ -136,6 +136,9 @@ void Supervisor::commit_sent(transport::CommandStream& message, std::size_t coun
     commands_[i].sent_s = now_s;
   }
   sender_.on_sent(message, bytes, now_s);
+  // The resume's timer runs from the first stream that needs it: what the workcell executes
+  // after the resume shows (ack_seq) that the resume took effect.
+  if (resume_ && message.first_seq == resume_->seq) resume_resend_s_ = std::max(resume_resend_s_, now_s + sender_.rto_s());
   stats_.commands_sent += count;
   ++stats_.streams_sent;
   stats_.uplink_bytes += bytes;
@@ -174,14 +177,16 @@ bool Supervisor::can_send() const {
 }
 
 std::optional<double> Supervisor::next_event_s(double now_s) const {
-  if (can_send()) return now_s;
-  const auto deadline = sender_.next_deadline_s();
+  if (can_send() || !pending_controls_.empty()) return now_s;
+  std::optional<double> deadline = sender_.next_deadline_s();
+  if (resume_unconfirmed()) deadline = std::min(deadline.value_or(resume_resend_s_), resume_resend_s_);
   if (deadline) return std::max(now_s, *deadline);
   return std::nullopt;
 }
 
 std::vector<transport::Message> Supervisor::step(double now_s) {
   std::vector<transport::Message> out;
+  resend_resume_if_due(now_s);  // before what follows it: the workcell needs it first
   for (auto& c : pending_controls_) out.emplace_back(std::move(c));
   pending_controls_.clear();
   // What was lost goes first: the workcell executes in order and waits for it.
@@ -361,7 +366,30 @@ transport::OperatorControl Supervisor::resume(double now_s) {
   sender_.on_other_sent(count_uplink(control), now_s);
   resume_ = control;
   resume_resend_s_ = now_s + sender_.rto_s();
+  resume_backoffs_ = 0;
   return control;
+}
+
+bool Supervisor::resume_unconfirmed() const {
+  return resume_ && sender_.next_seq() > resume_->seq && sender_.acked_seq() < resume_->seq;
+}
+
+void Supervisor::resend_resume_if_due(double now_s) {
+  // A halted workcell holds what follows the resume and acknowledges none of it (a held copy
+  // only selectively, and that once), so nothing else would ever bring a lost resume back:
+  // it is resent on its own timer, backing off, until a command after it is acknowledged.
+  if (resume_ && sender_.acked_seq() >= resume_->seq) resume_.reset();
+  if (!resume_unconfirmed() || now_s < resume_resend_s_) return;
+  send_resume_copy(now_s);
+}
+
+void Supervisor::send_resume_copy(double now_s) {
+  transport::OperatorControl again = *resume_;
+  again.header = {config_.source, next_message_seq_++, now_s};
+  sender_.on_other_sent(count_uplink(again), now_s);
+  ++resume_backoffs_;
+  resume_resend_s_ = now_s + sender_.rtt().backed_off_rto_s(resume_backoffs_);
+  pending_controls_.push_back(again);
 }
 
 void Supervisor::resend_resume_if_lost(const CommandStatus& status, double now_s) {
@@ -374,11 +402,7 @@ void Supervisor::resend_resume_if_lost(const CommandStatus& status, double now_s
   // command sent after the resume, held, means the resume was lost (or overtaken).
   const bool held_after_resume = status.state == CommandStatus::State::kAccepted && status.seq >= resume_->seq;
   if (!held_after_resume || now_s < resume_resend_s_) return;
-  transport::OperatorControl again = *resume_;
-  again.header = {config_.source, next_message_seq_++, now_s};
-  sender_.on_other_sent(count_uplink(again), now_s);
-  resume_resend_s_ = now_s + sender_.rto_s();
-  pending_controls_.push_back(again);
+  send_resume_copy(now_s);
 }
 
 transport::OperatorControl Supervisor::abort(double now_s) {

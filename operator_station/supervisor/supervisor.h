@@ -148,6 +148,10 @@ class Supervisor {
   void commit_sent(transport::CommandStream& message, std::size_t count, std::size_t bytes, double now_s);
   std::size_t count_uplink(const transport::Message& message);
   void resend_resume_if_lost(const transport::CommandStatus& status, double now_s);
+  /// The resume still matters: commands after it were sent and none of them is acknowledged.
+  bool resume_unconfirmed() const;
+  void resend_resume_if_due(double now_s);
+  void send_resume_copy(double now_s);
   void heartbeat(std::vector<transport::Message>& out, double now_s);
   void infer_failure(const transport::WorkcellState& state, double now_s);
   void on_failure(const transport::CommandStatus& status, double now_s);
@@ -168,6 +172,7 @@ class Supervisor {
   bool recovering_ = false;
   std::optional<transport::OperatorControl> resume_;  // the last resume, until the workcell acts on it
   double resume_resend_s_ = -1;                       // no resend of it before this time
+  int resume_backoffs_ = 0;                           // its resends so far (each doubles the wait)
   std::vector<transport::OperatorControl> pending_controls_;  // for the next step()
   double last_sent_s_ = -1;  // when the last uplink message went (the heartbeat)
   std::optional<RemoteError> pending_error_;

@@ -209,5 +209,63 @@ TEST(Supervisor, AWorkcellStateInErrorFailsTheCommandWhoseStatusAndAlertWereLost
   EXPECT_FALSE(sup.take_error().has_value());
 }
 
+std::vector<transport::OperatorControl> resumes(const std::vector<transport::Message>& messages) {
+  std::vector<transport::OperatorControl> out;
+  for (const auto& m : messages) {
+    const auto* c = std::get_if<transport::OperatorControl>(&m);
+    if (c != nullptr && c->kind == transport::OperatorControl::Kind::kResume) out.push_back(*c);
+  }
+  return out;
+}
+
+// The loss pattern of peg_in_hole over lossy_outage, seed 14, by hand: the resume is lost, the
+// copy of it that the halted workcell's first held acknowledgement brings is lost too, and a
+// second held acknowledgement (of a duplicated stream) arrives before that copy's timeout and
+// marks the stream held far side, so the stream is never resent and nothing asks the workcell
+// again. The resume must come back on its own timer until the workcell acknowledges a command
+// after it.
+TEST(Supervisor, ALostResumeIsResentOnItsOwnTimerUntilACommandAfterItIsAcknowledged) {
+  Supervisor sup({Policy::kTeleprogramming, 5.0, "station", {}, {}});
+  sup.submit(slide_stream(), 0.0);
+  sup.step(0.0);
+  sup.on_message(status(1, CommandStatus::State::kDone, 3), 1.0);
+  sup.on_message(status(2, CommandStatus::State::kDone, 3), 1.0);
+  sup.on_message(status(3, CommandStatus::State::kFailed, 3), 1.0);
+  ASSERT_EQ(sup.resume(2.0).seq, 4u);  // lost on the uplink
+  sup.submit(slide_stream(), 2.0);
+  ASSERT_EQ(streams(sup.step(2.0)).size(), 1u);  // held by the halted workcell, unanswered
+  ASSERT_EQ(streams(sup.step(7.0)).size(), 1u) << "the stream's timeout (5 s)";  // and whatever else: lost
+  // The workcell holds the copy and says so (seq 6 held, nothing after 3 delivered).
+  sup.on_message(status(6, CommandStatus::State::kAccepted, 3), 8.0);
+  sup.step(8.0);  // a resume copy this may bring is lost too
+  sup.on_message(status(6, CommandStatus::State::kAccepted, 3), 8.5);  // a duplicate's answer
+  // Nothing else arrives: an executor that jumps idle time must still find the resume's timer.
+  std::vector<transport::OperatorControl> again;
+  double t = 8.5;
+  while (again.empty() && t < 300.0) {
+    const auto next = sup.next_event_s(t);
+    ASSERT_TRUE(next.has_value()) << "nothing left to do at " << t << " s, with the workcell halted";
+    t = std::max(*next, t + 1e-3);
+    again = resumes(sup.step(t));
+  }
+  ASSERT_EQ(again.size(), 1u) << "no resume within 300 s";
+  EXPECT_EQ(again[0].seq, 4u);
+  EXPECT_LT(t, 8.5 + 60.0) << "within one capped timeout";
+  // Lost again: the next copy waits longer (back-off).
+  const double first_resend_s = t;
+  again.clear();
+  while (again.empty() && t < 600.0) {
+    t = std::max(*sup.next_event_s(t), t + 1e-3);
+    again = resumes(sup.step(t));
+  }
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_GT(t - first_resend_s, 5.0) << "backed off beyond one timeout";
+  // This one arrives: the workcell delivers what it held and acknowledges it; no more resumes.
+  for (std::uint64_t seq = 4; seq <= 6; ++seq) sup.on_message(status(seq, CommandStatus::State::kDone, 6), t + 1.0);
+  for (double u = t + 1.0; u < t + 400.0; u += 10.0) EXPECT_TRUE(resumes(sup.step(u)).empty()) << u;
+  EXPECT_TRUE(sup.idle());
+  EXPECT_EQ(sup.stats().recoveries, 1u);
+}
+
 }  // namespace
 }  // namespace teleprog::supervisor
