@@ -39,14 +39,18 @@ bool InMemoryLink::publish_from(transport::Direction outgoing, const transport::
   const std::size_t bytes = frame_bytes(frame, message, size_);
   const std::uint64_t id = next_id_++;
 
-  MessageRecord record;
-  record.direction = transport::direction_name(outgoing);
-  record.topic = transport::topic_name(topic);
-  record.sequence = transport::header_of(message).seq;
-  record.bytes = bytes;
-  record.sent_s = now_s;
-  records_.push_back(std::move(record));
-  in_flight_.emplace(id, InFlight{std::move(frame), records_.size() - 1});
+  std::size_t record_index = kNoRecord;
+  if (keep_records_) {
+    MessageRecord record;
+    record.direction = transport::direction_name(outgoing);
+    record.topic = transport::topic_name(topic);
+    record.sequence = transport::header_of(message).seq;
+    record.bytes = bytes;
+    record.sent_s = now_s;
+    records_.push_back(std::move(record));
+    record_index = records_.size() - 1;
+  }
+  in_flight_.emplace(id, InFlight{std::move(frame), record_index});
 
   link_.channel(outgoing).submit(id, bytes, now_s);
   poll_channel(outgoing, now_s);  // zero-delay links and queue drops resolve at once
@@ -67,7 +71,7 @@ void InMemoryLink::poll_channel(transport::Direction direction, double now_s) {
       throw std::logic_error("InMemoryLink: event for unknown message id " + std::to_string(e.id));
     }
     if (e.delivered) receiver.inbox.push_back(transport::from_link_frame(it->second.frame));
-    if (!e.duplicate) {
+    if (!e.duplicate && it->second.record_index != kNoRecord) {
       MessageRecord& record = records_[it->second.record_index];
       if (e.delivered) {
         record.delivered_s = e.time_s;

@@ -55,6 +55,12 @@ class InMemoryLink {
   /// Polls both channels at clock.now_s() (publish and take do this themselves).
   void update();
 
+  /// Keeps a MessageRecord per message (on: the default) or none (off: records() and
+  /// take_completed_records() stay empty, statistics() is unchanged: it counts on the channels).
+  /// Off for long in-process runs, which never read the records: a soak of 10 000 commands
+  /// publishes ~10^5 messages. Takes effect for messages published after the call.
+  void keep_records(bool on) { keep_records_ = on; }
+
   /// One record per published message, in publish order; pending ones have neither
   /// delivered_s nor drop_reason yet.
   const std::vector<MessageRecord>& records() const { return records_; }
@@ -80,9 +86,10 @@ class InMemoryLink {
     InMemoryLink& owner_;
     transport::Direction outgoing_;
   };
+  static constexpr std::size_t kNoRecord = static_cast<std::size_t>(-1);
   struct InFlight {
     transport::LinkFrame frame;
-    std::size_t record_index;
+    std::size_t record_index;  // kNoRecord: not kept
   };
 
   bool publish_from(transport::Direction outgoing, const transport::Message& message);
@@ -97,6 +104,7 @@ class InMemoryLink {
   std::unordered_map<std::uint64_t, InFlight> in_flight_;
   std::vector<MessageRecord> records_;
   std::vector<std::size_t> completed_;
+  bool keep_records_ = true;
 };
 
 }  // namespace teleprog::link

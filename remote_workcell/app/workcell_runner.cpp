@@ -204,6 +204,8 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     status.ack_seq = receiver_.ack_seq();
     const auto c = commands_.find(status.seq);
     record(status, c == commands_.end() ? nullptr : &c->second);
+    // Its result row has the text now: a long mission keeps the rows, not the commands too.
+    if (c != commands_.end()) commands_.erase(c);
     log_status(status);  // before it leaves
     if (status.state == CommandStatus::State::kFailed) {
       // Repeated until the station shows it knows (failure_repeat_s).

@@ -153,7 +153,7 @@ class WorkcellRunner {
   faults::FaultInjector faults_;
   transport::CommandReceiver receiver_;
   std::map<std::uint64_t, std::size_t> result_index_;  // seq -> results_
-  std::map<std::uint64_t, lang::Command> commands_;     // seq -> command (for results)
+  std::map<std::uint64_t, lang::Command> commands_;     // seq -> command, until its first result row
   std::vector<CommandResult> results_;
   std::vector<TraceRow> trace_;
   bool trace_on_ = false;

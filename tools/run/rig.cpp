@@ -28,7 +28,9 @@ transport::DownlinkQueueConfig downlink_queue_config(const link::LinkProfile& pr
 
 struct InProcessRig::Parts {
   Parts(const link::LinkProfile& profile, std::uint64_t seed)
-      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size), downlink(downlink_queue_config(profile)) {}
+      : clock(0.0), channel(profile, seed, clock, &dds::link_frame_size), downlink(downlink_queue_config(profile)) {
+    channel.keep_records(false);  // nothing here reads them; a long run would only grow them
+  }
   time::SimulatedClock clock;
   link::InMemoryLink channel;
   transport::DownlinkQueue downlink;  // the workcell's side of the downlink
