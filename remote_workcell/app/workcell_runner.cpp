@@ -273,6 +273,9 @@ void WorkcellRunner::on_stream(const transport::CommandStream& stream, std::vect
 }
 
 void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messages) {
+  // A copy of a resume already acted on (the station resends one until a command after it is
+  // acknowledged): it must not lift a later link-loss hold, which only the operator lifts.
+  if (next_seq <= resumed_to_seq_) return;
   if (interpreter_.halted()) {
     // A copy of an earlier resume (duplicated, or resent) names a seq at or below this halt.
     if (next_seq <= halted_at_seq_) return;
@@ -288,6 +291,7 @@ void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messag
     receiver_.resync(next_seq);
   }
   log_->append(ExecutionLog::Event::kResync, receiver_.ack_seq() + 1);
+  resumed_to_seq_ = next_seq;
   interpreter_.resume();
   failure_.reset();
   hold_armed_ = false;

@@ -163,6 +163,7 @@ class WorkcellRunner {
   void note_motion(const geometry::Vector6& deflection_before, double opening_before_m);
   double last_rate_ = 1.0;  // the wrist's and the fingers' fastest rate over the last step (at_rest)
   double last_uplink_s_ = 0.0;      // when the last uplink message arrived
+  std::uint64_t resumed_to_seq_ = 0;  // the last resume acted on: copies at or below it are ignored
   std::uint64_t halted_at_seq_ = 0;  // the highest failed seq: resumes at or below it are stale
   struct Failure {
     transport::CommandStatus status;

@@ -165,6 +165,27 @@ TEST(LinkSafety, TheWatchdogHoldsTheRobotAfterSilenceAndOnlyTheOperatorsResumeLi
   EXPECT_EQ(w.results()[1].status, "done") << w.results()[1].reason;
 }
 
+TEST(LinkSafety, ACopyOfAResumeAlreadyActedOnDoesNotLiftALaterLinkLossHold) {
+  RunnerOptions o;
+  o.watchdog_s = 1.0;
+  WorkcellRunner w(table_scenario(), puma(), o);
+  run_for(w, 0.2);
+  w.on_message(stream(1, 1, {"Move (<0, 0.15, 0>, 0)"}));
+  run_for(w, 1.5);  // silent: the watchdog fails seq 1
+  ASSERT_TRUE(w.halted());
+  w.on_message(control(transport::OperatorControl::Kind::kResume, 2));
+  ASSERT_FALSE(w.halted());
+  run_for(w, 2.0);  // silent and idle again: the watchdog holds once more
+  // The station, not yet seeing a command after its resume acknowledged, resends it.
+  w.on_message(control(transport::OperatorControl::Kind::kResume, 2));
+  const geometry::Vector3 at = w.observe().X_WE.translation();
+  w.on_message(stream(2, 2, {"Move (<0, 0, 0.03>, 0)"}));
+  run_for(w, 2.0);
+  ASSERT_EQ(w.results().size(), 2u);
+  EXPECT_EQ(w.results()[1].status, "failed") << "still held: only a new resume lifts it";
+  EXPECT_LT((w.observe().X_WE.translation() - at).norm(), 1e-3) << "unmoved";
+}
+
 TEST(LinkSafety, IdleWhenTheLinkWentSilentTheNextCommandToMoveIsHeldUntilTheResume) {
   RunnerOptions o;
   o.watchdog_s = 1.0;
