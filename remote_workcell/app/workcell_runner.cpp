@@ -204,6 +204,8 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     status.ack_seq = receiver_.ack_seq();
     const auto c = commands_.find(status.seq);
     record(status, c == commands_.end() ? nullptr : &c->second);
+    // Its result row has the text now: a long mission keeps the rows, not the commands too.
+    if (c != commands_.end()) commands_.erase(c);
     log_status(status);  // before it leaves
     if (status.state == CommandStatus::State::kFailed) {
       // Repeated until the station shows it knows (failure_repeat_s).
@@ -271,6 +273,9 @@ void WorkcellRunner::on_stream(const transport::CommandStream& stream, std::vect
 }
 
 void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messages) {
+  // A copy of a resume already acted on (the station resends one until a command after it is
+  // acknowledged): it must not lift a later link-loss hold, which only the operator lifts.
+  if (next_seq <= resumed_to_seq_) return;
   if (interpreter_.halted()) {
     // A copy of an earlier resume (duplicated, or resent) names a seq at or below this halt.
     if (next_seq <= halted_at_seq_) return;
@@ -286,6 +291,7 @@ void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messag
     receiver_.resync(next_seq);
   }
   log_->append(ExecutionLog::Event::kResync, receiver_.ack_seq() + 1);
+  resumed_to_seq_ = next_seq;
   interpreter_.resume();
   failure_.reset();
   hold_armed_ = false;
