@@ -82,15 +82,19 @@ std::uint8_t body(ByteWriter& w, const WorkcellState& m) {
   return static_cast<std::uint8_t>((m.gripper_closed ? kFlag0 : 0) | (wrench ? kFlag2 : 0));
 }
 
-std::uint8_t body(ByteWriter& w, const EnvironmentUpdate& m) {
-  w.string(m.reason, kDictionary);
-  w.varint(m.related_seq);
-  w.varint(m.objects.size());
-  for (const auto& o : m.objects) {
+void write_objects(ByteWriter& w, const std::vector<ObjectPose>& objects) {
+  w.varint(objects.size());
+  for (const auto& o : objects) {
     w.string(o.name, kDictionary);
     write_pose(w, o.X_WO);
     w.byte(o.sensed ? 1 : 0);
   }
+}
+
+std::uint8_t body(ByteWriter& w, const EnvironmentUpdate& m) {
+  w.string(m.reason, kDictionary);
+  w.varint(m.related_seq);
+  write_objects(w, m.objects);
   return 0;
 }
 
@@ -103,7 +107,18 @@ std::uint8_t body(ByteWriter& w, const Alert& m) {
   w.varint(m.seq);
   if (pose) write_pose(w, m.X_WE);
   if (wrench) write_raw(w, m.wrench_E);
-  return static_cast<std::uint8_t>((pose ? kFlag1 : 0) | (wrench ? kFlag2 : 0));
+  // A remote error report (the contact and the site at the failure): the station's recovery
+  // needs it, so slow links carry it too.
+  const bool report = m.contact.in_contact || m.environment || !m.objects.empty();
+  if (report) {
+    w.byte(static_cast<std::uint8_t>((m.contact.in_contact ? 1 : 0) | (m.environment ? 2 : 0)));
+    if (m.contact.in_contact) {
+      write_raw(w, m.contact.p_W);
+      write_raw(w, m.contact.n_W);
+    }
+    write_objects(w, m.objects);
+  }
+  return static_cast<std::uint8_t>((pose ? kFlag1 : 0) | (wrench ? kFlag2 : 0) | (report ? kFlag0 : 0));
 }
 
 std::uint8_t body(ByteWriter& w, const OperatorControl& m) {
@@ -190,14 +205,11 @@ bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t flags, W
   return true;
 }
 
-bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t, EnvironmentUpdate& m) {
+bool read_objects(ByteReader& r, std::vector<ObjectPose>& objects) {
   std::uint64_t count = 0;
-  if (!r.string(m.reason, kDictionary) || !r.varint(m.related_seq, "related seq") ||
-      !r.count(15, count, kMaxObjectsPerUpdate, "objects")) {
-    return false;
-  }
-  m.objects.resize(count);
-  for (auto& o : m.objects) {
+  if (!r.count(15, count, kMaxObjectsPerUpdate, "objects")) return false;
+  objects.resize(count);
+  for (auto& o : objects) {
     std::uint8_t sensed = 0;
     if (!r.string(o.name, kDictionary) || !read_pose(r, o.X_WO) || !read_enum(r, sensed, 1, "sensed flag")) {
       return false;
@@ -205,6 +217,10 @@ bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t, Environ
     o.sensed = sensed == 1;
   }
   return true;
+}
+
+bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t, EnvironmentUpdate& m) {
+  return r.string(m.reason, kDictionary) && r.varint(m.related_seq, "related seq") && read_objects(r, m.objects);
 }
 
 bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t flags, Alert& m) {
@@ -216,7 +232,17 @@ bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t flags, A
   }
   m.severity = static_cast<Alert::Severity>(severity);
   if ((flags & kFlag1) && !read_pose(r, m.X_WE)) return false;
-  return !(flags & kFlag2) || read_raw(r, m.wrench_E, "wrench");
+  if ((flags & kFlag2) && !read_raw(r, m.wrench_E, "wrench")) return false;
+  if (!(flags & kFlag0)) return true;
+  std::uint8_t report = 0;
+  if (!read_enum(r, report, 3, "error report flags")) return false;
+  m.contact.in_contact = report & 1;
+  m.environment = report & 2;
+  if (m.contact.in_contact &&
+      (!read_raw(r, m.contact.p_W, "contact point") || !read_raw(r, m.contact.n_W, "contact normal"))) {
+    return false;
+  }
+  return read_objects(r, m.objects);
 }
 
 bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t, OperatorControl& m) {

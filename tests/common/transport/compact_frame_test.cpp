@@ -134,6 +134,43 @@ TEST(CompactFrame, EveryOtherTopicRoundTrips) {
   EXPECT_EQ(rs.commands[0].op, "Release");
 }
 
+TEST(CompactFrame, ARemoteErrorReportKeepsItsContactAndTheSiteBecauseTheRecoveryNeedsThem) {
+  // One-round-trip recovery (docs/architecture.md §9): the failure's Alert is the error report;
+  // a slow link that dropped it would leave the station to wait and then ask for the environment.
+  Alert a;
+  a.header = {"workcell", 3, 60.67};
+  a.code = "guard_not_met";
+  a.message = "guard not met within max displacement";
+  a.stream_id = 7;
+  a.seq = 28;
+  a.X_WE.p_m = {0.688, -0.149, 0.2398};
+  a.contact.in_contact = true;
+  a.contact.p_W = {0.71, -0.149, 0.095};
+  a.contact.n_W = {-1, 0, 0};
+  a.environment = true;
+  a.objects = {{"block", {{0.688, -0.149, 0.095}, {1, 0, 0, 0}}, true},
+               {"wall", {{0.73, -0.15, 0.11}, {1, 0, 0, 0}}, true}};
+  const auto r = std::get<Alert>(round_trip(a));
+  EXPECT_TRUE(r.contact.in_contact);
+  EXPECT_EQ(r.contact.p_W, a.contact.p_W);
+  EXPECT_EQ(r.contact.n_W, a.contact.n_W);
+  EXPECT_TRUE(r.environment);
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_EQ(r.objects[1].name, "wall");
+  EXPECT_EQ(r.objects[0].X_WO.p_m, a.objects[0].X_WO.p_m);
+  EXPECT_TRUE(r.objects[0].sensed);
+  // An alert without a report costs nothing more than before.
+  Alert plain = a;
+  plain.contact = {};
+  plain.environment = false;
+  plain.objects.clear();
+  const auto rp = std::get<Alert>(round_trip(plain));
+  EXPECT_FALSE(rp.contact.in_contact);
+  EXPECT_FALSE(rp.environment);
+  EXPECT_TRUE(rp.objects.empty());
+  EXPECT_LT(pack_compact_frame(plain).size(), pack_compact_frame(a).size());
+}
+
 TEST(CompactFrame, HasNoFrameForTheLocalLinkStatistics) {
   EXPECT_THROW(pack_compact_frame(LinkStatistics{}), std::invalid_argument);
 }
