@@ -9,16 +9,6 @@
 namespace teleprog::geometry {
 namespace {
 
-std::string fmt_vec(const Vector3& v) {
-  std::ostringstream out;
-  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return out.str();
-}
-
-std::uint64_t key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 // Every face's unit normal, after checking it: indices in range, no repeated vertex, an area
 // above tol per metre of perimeter, planar within 10 tol. @throws MeshError naming the face.
 std::vector<Vector3> face_normals(const std::vector<Vector3>& vertices,
@@ -73,7 +63,7 @@ void check_closed_manifold(const std::vector<Vector3>& vertices, const std::vect
     const auto& loop = loops[f];
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      const auto ins = half.emplace(key(a, b), static_cast<int>(f));
+      const auto ins = half.emplace(half_edge_key(a, b), static_cast<int>(f));
       if (!ins.second) {
         throw MeshError("edge " + std::to_string(a) + "-" + std::to_string(b) +
                               " is used in the same direction by faces " +
@@ -87,7 +77,7 @@ void check_closed_manifold(const std::vector<Vector3>& vertices, const std::vect
     const auto& loop = loops[f];
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const int a = loop[i], b = loop[(i + 1) % loop.size()];
-      if (!half.count(key(b, a))) {
+      if (!half.count(half_edge_key(b, a))) {
         throw MeshError("edge " + std::to_string(a) + "-" + std::to_string(b) +
                               " belongs to one face only (face " + std::to_string(f) +
                               "): the mesh is not closed");
@@ -108,12 +98,12 @@ void check_closed_manifold(const std::vector<Vector3>& vertices, const std::vect
     std::size_t count = 0;
     int b = outgoing[vtx][0];
     do {
-      const int f = half.at(key(vtx, b));
+      const int f = half.at(half_edge_key(vtx, b));
       b = prev_in_face(f, vtx);
       ++count;
     } while (b != outgoing[vtx][0] && count <= outgoing[vtx].size());
     if (count != outgoing[vtx].size()) {
-      throw MeshError("vertex " + std::to_string(vtx) + " " + fmt_vec(vertices[vtx]) +
+      throw MeshError("vertex " + std::to_string(vtx) + " " + to_string(vertices[vtx]) +
                             " is non-manifold (its faces form more than one fan)");
     }
   }

@@ -7,6 +7,7 @@
 
 #include "common/geometry/pose.h"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,11 @@ struct ClosedMesh {
   double volume_m3 = 0;          ///< enclosed volume, > 0
   double tolerance_m = 0;        ///< the length below which the checks count a size as zero
 };
+
+/// The directed edge a -> b of a face loop as one key (the half-edge maps of mesh code).
+inline std::uint64_t half_edge_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
 
 /// Diagonal of the points' axis-aligned bounding box (0 for none) [m].
 double bounding_box_diagonal(const std::vector<Vector3>& points);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace teleprog::geometry {
 
@@ -60,6 +61,12 @@ std::string to_string(const Pose& X_AB) {
   std::snprintf(buffer, sizeof(buffer), "%.6g %.6g %.6g | %.6g %.6g %.6g", p.x(), p.y(), p.z(),
                 r.x(), r.y(), r.z());
   return buffer;
+}
+
+std::string to_string(const Vector3& v) {
+  std::ostringstream out;
+  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return out.str();
 }
 
 }  // namespace teleprog::geometry

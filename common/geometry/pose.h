@@ -40,5 +40,7 @@ Matrix3 skew(const Vector3& a);
 
 /// "x y z | r p y" for logs and error messages.
 std::string to_string(const Pose& X_AB);
+/// "(x, y, z)" (default stream precision) for error messages naming a point or a size.
+std::string to_string(const Vector3& v);
 
 }  // namespace teleprog::geometry

@@ -14,16 +14,7 @@
 namespace teleprog::world {
 namespace {
 
-std::string fmt_vec(const Vector3& v) {
-  std::ostringstream out;
-  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return out.str();
-}
-
-std::uint64_t key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
+using geometry::half_edge_key;
 
 struct UnionFind {
   std::vector<int> parent;
@@ -43,14 +34,14 @@ std::vector<std::vector<int>> merge_coplanar(const std::vector<Vector3>& v,
   std::unordered_map<std::uint64_t, int> half;  // directed edge -> face
   for (std::size_t f = 0; f < nf; ++f) {
     for (std::size_t i = 0; i < loops[f].size(); ++i) {
-      half[key(loops[f][i], loops[f][(i + 1) % loops[f].size()])] = static_cast<int>(f);
+      half[half_edge_key(loops[f][i], loops[f][(i + 1) % loops[f].size()])] = static_cast<int>(f);
     }
   }
   UnionFind groups(nf);
   for (std::size_t f = 0; f < nf; ++f) {
     for (std::size_t i = 0; i < loops[f].size(); ++i) {
       const int a = loops[f][i], b = loops[f][(i + 1) % loops[f].size()];
-      const int g = half.at(key(b, a));
+      const int g = half.at(half_edge_key(b, a));
       if (g <= static_cast<int>(f)) continue;
       if (normals[f].dot(normals[g]) < 1.0 - 1e-12) continue;
       bool coplanar = true;
@@ -78,7 +69,7 @@ std::vector<std::vector<int>> merge_coplanar(const std::vector<Vector3>& v,
     for (int f : group) {
       for (std::size_t i = 0; i < loops[f].size(); ++i) {
         const int a = loops[f][i], b = loops[f][(i + 1) % loops[f].size()];
-        if (groups.find(half.at(key(b, a))) == root) continue;  // interior edge
+        if (groups.find(half.at(half_edge_key(b, a))) == root) continue;  // interior edge
         pinched = pinched || next.count(a) > 0;
         next[a] = b;
       }
@@ -162,9 +153,9 @@ struct HullTriangles {
     nn.normalize();
     tris.push_back({a, b, c, nn, nn.dot(points[a]), true});
     const int id = static_cast<int>(tris.size()) - 1;
-    half[key(a, b)] = id;
-    half[key(b, c)] = id;
-    half[key(c, a)] = id;
+    half[half_edge_key(a, b)] = id;
+    half[half_edge_key(b, c)] = id;
+    half[half_edge_key(c, a)] = id;
   }
   // The tetrahedron's four faces, each oriented away from its centroid.
   void start(const std::array<int, 4>& t) {
@@ -193,14 +184,14 @@ struct HullTriangles {
     for (int t : visible) {
       const int e[3][2] = {{tris[t].a, tris[t].b}, {tris[t].b, tris[t].c}, {tris[t].c, tris[t].a}};
       for (const auto& ab : e) {
-        const auto it = half.find(key(ab[1], ab[0]));
+        const auto it = half.find(half_edge_key(ab[1], ab[0]));
         if (it != half.end() && tris[it->second].alive) horizon.emplace_back(ab[0], ab[1]);
       }
     }
     for (int t : visible) {
-      half.erase(key(tris[t].a, tris[t].b));
-      half.erase(key(tris[t].b, tris[t].c));
-      half.erase(key(tris[t].c, tris[t].a));
+      half.erase(half_edge_key(tris[t].a, tris[t].b));
+      half.erase(half_edge_key(tris[t].b, tris[t].c));
+      half.erase(half_edge_key(tris[t].c, tris[t].a));
     }
     for (const auto& ab : horizon) add(ab.first, ab.second, pi);
   }
@@ -255,7 +246,7 @@ const char* to_string(Convexity c) {
 
 Polyhedron Polyhedron::box(const Vector3& size_m) {
   if (!size_m.allFinite() || size_m.minCoeff() <= 0.0) {
-    throw PolyhedronError("box size " + fmt_vec(size_m) + " must be positive and finite");
+    throw PolyhedronError("box size " + geometry::to_string(size_m) + " must be positive and finite");
   }
   const Vector3 h = size_m / 2.0;
   std::vector<Vector3> v;
@@ -319,7 +310,7 @@ Polyhedron Polyhedron::convex_hull(const std::vector<Vector3>& points, bool requ
       if (remap[i] >= 0) continue;
       const double outside = hull.outside(points[i]);
       if (outside < -tol) {
-        throw PolyhedronError("vertex " + std::to_string(i) + " " + fmt_vec(points[i]) +
+        throw PolyhedronError("vertex " + std::to_string(i) + " " + geometry::to_string(points[i]) +
                               " lies inside the hull of the others (by " +
                               std::to_string(-outside) +
                               " m): the shape declared convex is not convex");
@@ -410,7 +401,7 @@ void Polyhedron::finish(double tolerance_m) {
       const double turn =
           (vertices_[b] - vertices_[a]).cross(vertices_[d] - vertices_[b]).dot(face.normal_O);
       if (turn < -tolerance_m * tolerance_m) face.convex_polygon = false;
-      const std::uint64_t k = key(std::min(a, b), std::max(a, b));
+      const std::uint64_t k = half_edge_key(std::min(a, b), std::max(a, b));
       auto it = edge_of.find(k);
       int e;
       if (it == edge_of.end()) {
