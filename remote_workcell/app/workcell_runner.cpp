@@ -217,8 +217,12 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
   receiver_.hold(interpreter_.halted());
   for (auto alert : out.alerts) {
     alert.header = {options_.source, alert_seq_++, time_s()};
-    // Every interpreter alert is a failure: it goes out as the error report.
-    complete_error_report(alert, sensed_contact(*sim_), sensed_objects(*sim_));
+    // An error is a failure: it goes out as the error report the station's recovery reads
+    // (session::ErrorReports takes only errors). A warning, such as the watchdog's link_lost,
+    // stays small: on a slow downlink the site's poses would cost seconds for nothing.
+    if (alert.severity == transport::Alert::Severity::kError) {
+      complete_error_report(alert, sensed_contact(*sim_), sensed_objects(*sim_));
+    }
     messages.emplace_back(std::move(alert));
   }
 }
