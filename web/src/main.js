@@ -6,6 +6,11 @@ import { Timeline, linkStatus } from './timeline.js';
 import { Input } from './input.js';
 import { Panel } from './panel.js';
 
+// The mode pill in the operator's words: the buttons' names, not the protocol's identifiers.
+const MODE_LABELS = { free_general: 'free', free_freeze_position: 'free, position frozen',
+  free_freeze_orientation: 'free, orientation frozen', push_align: 'push (aligning)' };
+const modeLabel = (m) => MODE_LABELS[m] ?? m;
+
 const PROTOCOL_VERSION = 1;
 const $ = (id) => document.getElementById(id);
 const TIMELINE_PERIOD_MS = 200;  // the timeline's time axis needs no more than 5 redraws a second
@@ -125,7 +130,7 @@ function hud(f) {
 function updateBar() {
   const f = state.frame;
   setText('phase', state.done ? (state.done.success ? 'done ✓' : 'failed') : f ? f.phase : state.connected ? 'waiting' : 'disconnected');
-  setText('mode', f ? f.mode : '—');
+  setText('mode', f ? modeLabel(f.mode) : '—');
   setText('clock', f ? `t = ${f.t_s.toFixed(1)} s` : '');
   if (state.hello) setText('link', linkStatus(state.linkNow, state.linkPrev, state.hello.link));
   const human = state.hello && state.hello.operator === 'human';

@@ -58,11 +58,14 @@ export class Timeline {
       ctx.fillText(`${t.toFixed(0)} s`, X(t) - 10, bottom + 15);
     }
     const tau = this.upDelay;
-    for (const [t, label, color, dx] of [[now, 'now', '#ffffff', 3], [now - tau, 'now − τ', '#46c8ff', -44]]) {
+    // "now" to the right of its line, "now − τ" ending left of its own: they never overlap, however short τ.
+    for (const [t, label, color, align, dx] of [[now, 'now', '#ffffff', 'left', 3], [now - tau, 'now − τ', '#46c8ff', 'right', -3]]) {
       ctx.fillStyle = color;
       ctx.fillRect(X(t), top - 6, 1, bottom - top + 6);
+      ctx.textAlign = align;
       ctx.fillText(label, X(t) + dx, top - 6 + 10);
     }
+    ctx.textAlign = 'left';
     const recent = [...this.commands.values()].filter((k) => (k.finished_s < 0 || k.finished_s === undefined || k.finished_s > t0) && k.submitted_s < t1)
       .sort((a, b) => a.seq - b.seq).slice(-24);
     const rowH = Math.max(4, Math.min(12, (bottom - top) / Math.max(1, recent.length)));
