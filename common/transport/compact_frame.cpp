@@ -79,7 +79,12 @@ std::uint8_t body(ByteWriter& w, const WorkcellState& m) {
   w.varint(m.executing_seq);
   w.varint(m.queued_commands);
   w.number(m.gripper_width_m);
-  return static_cast<std::uint8_t>((m.gripper_closed ? kFlag0 : 0) | (wrench ? kFlag2 : 0));
+  // Usually the acknowledgement is the last done command and the hand is empty: both free then.
+  const bool ack = m.ack_seq != m.last_done_seq;
+  if (ack) w.varint(m.ack_seq);
+  if (!m.grasped.empty()) w.string(m.grasped, kDictionary);
+  return static_cast<std::uint8_t>((m.gripper_closed ? kFlag0 : 0) | (ack ? kFlag1 : 0) | (wrench ? kFlag2 : 0) |
+                                   (m.grasped.empty() ? 0 : kFlag3));
 }
 
 void write_objects(ByteWriter& w, const std::vector<ObjectPose>& objects) {
@@ -200,6 +205,9 @@ bool read(ByteReader& r, const std::vector<std::uint8_t>&, std::uint8_t flags, W
       !read_u32(r, m.queued_commands, "queued commands") || !r.number(m.gripper_width_m)) {
     return false;
   }
+  m.ack_seq = m.last_done_seq;
+  if ((flags & kFlag1) && !r.varint(m.ack_seq, "ack seq")) return false;
+  if ((flags & kFlag3) && !r.string(m.grasped, kDictionary)) return false;
   m.controller = static_cast<WorkcellState::Controller>(controller);
   m.gripper_closed = flags & kFlag0;
   return true;

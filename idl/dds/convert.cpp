@@ -164,6 +164,8 @@ msg::WorkcellState to_idl(const transport::WorkcellState& m) {
   out.queued_commands(m.queued_commands);
   out.gripper_closed(m.gripper_closed);
   out.gripper_width_m(m.gripper_width_m);
+  out.ack_seq(m.ack_seq);
+  out.grasped(m.grasped);
   return out;
 }
 
@@ -180,6 +182,8 @@ transport::WorkcellState from_idl(const msg::WorkcellState& m) {
   out.queued_commands = m.queued_commands();
   out.gripper_closed = m.gripper_closed();
   out.gripper_width_m = m.gripper_width_m();
+  out.ack_seq = m.ack_seq();
+  out.grasped = m.grasped();
   return out;
 }
 

@@ -65,6 +65,7 @@ std::vector<transport::Message> LinkResponder::step(double now_s) {
     state.header = {"workcell", state_seq_++, now_s};
     state.controller = transport::WorkcellState::Controller::kIdle;
     state.last_done_seq = last_seq_;
+    state.ack_seq = receiver_.ack_seq();
     out.emplace_back(state);
     next_state_s_ = (next_state_s_ < 0 ? now_s : next_state_s_) + state_period_s_;
   }

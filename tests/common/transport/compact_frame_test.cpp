@@ -40,6 +40,8 @@ WorkcellState state() {
   w.queued_commands = 4;
   w.gripper_closed = true;
   w.gripper_width_m = 0.0523;
+  w.ack_seq = 17;
+  w.grasped = "block";
   return w;
 }
 
@@ -80,6 +82,20 @@ TEST(CompactFrame, AnAcknowledgementTakesAFewBytesBecauseDefaultFieldsCostNone) 
   EXPECT_EQ(r.wrench_E, (std::array<double, 6>{}));
 }
 
+TEST(CompactFrame, AStateWhoseAckIsItsLastDoneCommandAndWhoseHandIsEmptyPaysNothingForEither) {
+  WorkcellState plain = state();
+  plain.ack_seq = plain.last_done_seq;
+  plain.grasped.clear();
+  WorkcellState full = state();
+  full.ack_seq = (std::uint64_t{1} << 32) + 5;  // a joined station's numbering: a 5-byte varint
+  full.grasped.clear();
+  const auto w = std::get<WorkcellState>(round_trip(plain));
+  EXPECT_EQ(w.ack_seq, 12u) << "read back as the last done command";
+  EXPECT_TRUE(w.grasped.empty());
+  EXPECT_EQ(pack_compact_frame(full).size(), pack_compact_frame(plain).size() + 5);
+  EXPECT_EQ(std::get<WorkcellState>(round_trip(full)).ack_seq, full.ack_seq);
+}
+
 TEST(CompactFrame, EveryOtherTopicRoundTrips) {
   const auto w = std::get<WorkcellState>(round_trip(state()));
   EXPECT_EQ(w.q_rad, state().q_rad);
@@ -89,6 +105,8 @@ TEST(CompactFrame, EveryOtherTopicRoundTrips) {
   EXPECT_EQ(w.queued_commands, 4u);
   EXPECT_TRUE(w.gripper_closed);
   EXPECT_EQ(w.gripper_width_m, 0.0523);
+  EXPECT_EQ(w.ack_seq, 17u);
+  EXPECT_EQ(w.grasped, "block");
 
   EnvironmentUpdate u;
   u.header = {"workcell", 2, 1.0};

@@ -322,7 +322,11 @@ TEST(Convert, EveryOtherMessageRoundTrips) {
   ws.q_rad = {1, 2, 3, 4, 5, 6};
   ws.controller = transport::WorkcellState::Controller::kHolding;
   ws.gripper_closed = true;
+  ws.ack_seq = 42;
+  ws.grasped = "block";
   EXPECT_EQ(from_idl(to_idl(ws)).controller, transport::WorkcellState::Controller::kHolding);
+  EXPECT_EQ(from_idl(to_idl(ws)).ack_seq, 42u);
+  EXPECT_EQ(from_idl(to_idl(ws)).grasped, "block");
   EXPECT_EQ(from_idl(to_idl(ws)).q_rad, ws.q_rad);
   transport::EnvironmentUpdate eu;
   eu.objects.push_back({"block", {{1, 2, 3}, {1, 0, 0, 0}}, true});
