@@ -115,6 +115,11 @@ struct WorkcellState {
   std::uint32_t queued_commands = 0;
   bool gripper_closed = false;
   double gripper_width_m = 0.0;
+  /// Every command with seq <= ack_seq was received and delivered in order (the receiver's
+  /// cumulative acknowledgement): where the workcell stands in the station's numbering, for a
+  /// restarted station that joins the mission (OperatorControl::Kind::kResync).
+  std::uint64_t ack_seq = 0;
+  std::string grasped;  ///< the object the gripper holds ("" none)
 };
 
 struct ObjectPose {
@@ -162,12 +167,22 @@ struct Alert {
 };
 
 /// Operator decisions sent to the workcell.
+///
+/// kResync: a (re)started station joins a mission in progress (it found the workcell's ack_seq
+/// above 0). stream_id is the station's incarnation, increasing across restarts (the station
+/// process takes its start time in ms); the workcell acts on a kResync only from an incarnation
+/// above every one it joined before, so a late copy can never halt a later station. It stops
+/// the arm where it is, discards what it had queued (the old station's operator is gone), holds
+/// what arrives, and answers with an EnvironmentUpdate "resync" (every object; related_seq = its
+/// ack_seq) and a WorkcellState. The station takes its model from them and resumes at
+/// join_seq(ack_seq) (common/transport/reliable.h), above anything the old station can still
+/// have in the link.
 struct OperatorControl {
   enum class Kind : std::uint8_t { kResume = 0, kAbort = 1, kResync = 2, kRequestEnvironment = 3,
                                    kPing = 4 };
   Header header;
   Kind kind = Kind::kResume;
-  std::uint64_t stream_id = 0;  ///< the stream the decision refers to (0: none)
+  std::uint64_t stream_id = 0;  ///< the stream the decision refers to (0: none); kResync: incarnation
   std::uint64_t seq = 0;        ///< resume: the next command seq the workcell should expect
 };
 

@@ -12,6 +12,14 @@ double LinkRate::serialisation_s(std::size_t payload_bytes) const {
   return 8.0 * static_cast<double>(payload_bytes + framing_bytes) / bandwidth_bps;
 }
 
+std::uint64_t join_seq(std::uint64_t workcell_ack_seq) {
+  const std::uint64_t epoch = workcell_ack_seq >> 32;
+  if (epoch == 0xffffffffULL) {
+    throw std::invalid_argument("join_seq: no command numbers left above ack seq " + std::to_string(workcell_ack_seq));
+  }
+  return (epoch + 1) << 32;
+}
+
 double initial_retransmit_timeout_s(double round_trip_s) {
   if (!(round_trip_s >= 0) || !std::isfinite(round_trip_s)) {
     throw std::invalid_argument("retransmit_timeout_for: round trip must be finite and >= 0, got " +

@@ -47,6 +47,13 @@ struct LinkRate {
 /// reply. @throws std::invalid_argument for a negative or non-finite round trip.
 double initial_retransmit_timeout_s(double round_trip_s);
 
+/// The first seq of a station that joins a mission in progress (OperatorControl kResync,
+/// messages.h): the next multiple of 2^32 above the workcell's ack_seq. The station before it
+/// cannot have sent 2^32 commands past what the workcell acknowledged, so nothing of it still in
+/// the link is ever taken for a new station's command (the workcell discards it as old).
+/// @throws std::invalid_argument when the numbering has no room left above ack_seq.
+std::uint64_t join_seq(std::uint64_t workcell_ack_seq);
+
 struct SenderConfig {
   RttConfig rtt;                 ///< timeouts (initial_rto_s: before the first measured round trip)
   LinkRate link;                 ///< the link the messages cross (pacing and the window)

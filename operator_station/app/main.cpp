@@ -85,6 +85,11 @@ void add_flags(CLI::App& app, Settings& s) {
 tp::station::StationOptions station_options(const Settings& s, const Inputs& in) {
   auto options = tp::station::options_for(s.policy, in.link, &tp::dds::link_frame_size);
   options.supervisor.heartbeat_s = s.heartbeat_s;
+  // Increasing across restarts of this process: a restarted station joins the mission with a
+  // higher incarnation than the one before (OperatorControl kResync).
+  options.incarnation = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                       std::chrono::system_clock::now().time_since_epoch())
+                                                       .count());
   return options;
 }
 
@@ -118,29 +123,55 @@ Inputs load_inputs(const Settings& s) {
   return in;
 }
 
+/// The emulator's writers are transient-local: a station that starts while the workcell is at work
+/// (a restarted one) is first handed the last messages the link delivered before it, the newest
+/// workcell state last. They come in one burst on matching; takes them until the link has been
+/// quiet for 0.1 s (at most 1 s), so that the station sees where the mission stands before it acts.
+void take_history(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp::transport::ArrivalLog& arrivals,
+                  std::vector<tp::transport::Message>& taken) {
+  const double start_s = clock.now_s();
+  double last_s = start_s;
+  while (!tp::runtime::stop_requested() && clock.now_s() - last_s < 0.1 && clock.now_s() - start_s < 1.0) {
+    for (auto& message : endpoint.take()) {
+      arrivals.record(message, clock.now_s());
+      taken.push_back(std::move(message));
+      last_s = clock.now_s();
+    }
+    std::this_thread::sleep_for(kTickPause);
+  }
+}
+
 /// Waits for the emulator to match, then for the first workcell state through the link: it proves
 /// the whole path (both emulator sides matched), so no message is held back by DDS discovery and
-/// every delay measured is the link's.
-bool wait_for_link(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, const tp::runtime::ProcessOptions& p,
-                   tp::transport::ArrivalLog& arrivals) {
+/// every delay measured is the link's. Returns what came through the link up to and including
+/// that state (the station must see it before it acts: it says whether the mission is already
+/// under way), nullopt when the link did not come up.
+std::optional<std::vector<tp::transport::Message>> wait_for_link(tp::dds::DdsEndpoint& endpoint,
+                                                                 const tp::time::Clock& clock,
+                                                                 const tp::runtime::ProcessOptions& p,
+                                                                 tp::transport::ArrivalLog& arrivals) {
   const double start_s = clock.now_s();
   tp::log::info("domain {}: waiting for the link emulator", p.domain);
   if (!endpoint.wait_for_peers(p.peer_timeout_s)) {
     tp::log::error("no link emulator on domain {} after {} s", p.domain, p.peer_timeout_s);
-    return false;
+    return std::nullopt;
   }
+  std::vector<tp::transport::Message> taken;
   while (!tp::runtime::stop_requested() && clock.now_s() - start_s < p.peer_timeout_s) {
-    for (const auto& message : endpoint.take()) {
+    for (auto& message : endpoint.take()) {
       arrivals.record(message, clock.now_s());
-      if (std::holds_alternative<tp::transport::WorkcellState>(message)) {
+      const bool state = std::holds_alternative<tp::transport::WorkcellState>(message);
+      taken.push_back(std::move(message));
+      if (state) {
         tp::log::info("link up after {:.3f} s", clock.now_s() - start_s);
-        return true;
+        take_history(endpoint, clock, arrivals, taken);
+        return taken;
       }
     }
     std::this_thread::sleep_for(kTickPause);
   }
   tp::log::error("no workcell state through the link after {} s: is remote_workcell running?", p.peer_timeout_s);
-  return false;
+  return std::nullopt;
 }
 
 void print_commands(const std::vector<tp::supervisor::TrackedCommand>& commands) {
@@ -158,7 +189,8 @@ void print_error(const tp::supervisor::RemoteError& e) {
 
 /// Runs the station over the endpoint until it is done, then prints and writes its report.
 int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp::station::Station& station,
-                const Settings& s, const Inputs& in, tp::transport::ArrivalLog& arrivals) {
+                const Settings& s, const Inputs& in, tp::transport::ArrivalLog& arrivals,
+                std::vector<tp::transport::Message> first) {
   const double wall_start_s = tp::time::SteadyClock::steady_now_s();
   std::ofstream commands;
   if (!s.commands_out.empty()) {
@@ -170,17 +202,21 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
                                        : tp::transport::FrameFormat::kFull;
   std::optional<tp::transport::WorkcellState> last_state;
   const double start_s = clock.now_s();
+  const auto receive = [&](const tp::transport::Message& message) {
+    if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
+      downlink_bytes += tp::dds::link_frame_bytes(message, downlink_format);
+    }
+    if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
+    if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
+      std::printf("ALERT %s: %s\n", alert->code.c_str(), alert->message.c_str());
+    }
+    station.receive(message, clock.now_s());
+  };
+  for (const auto& message : first) receive(message);  // wait_for_link's (recorded there)
   while (!tp::runtime::should_stop(s.process, start_s, clock.now_s()) && !station.done()) {
     for (const auto& message : endpoint.take()) {
       arrivals.record(message, clock.now_s());
-      if (tp::transport::topic_of(message) != tp::transport::Topic::kLinkStatistics) {
-        downlink_bytes += tp::dds::link_frame_bytes(message, downlink_format);
-      }
-      if (const auto* state = std::get_if<tp::transport::WorkcellState>(&message)) last_state = *state;
-      if (const auto* alert = std::get_if<tp::transport::Alert>(&message)) {
-        std::printf("ALERT %s: %s\n", alert->code.c_str(), alert->message.c_str());
-      }
-      station.receive(message, clock.now_s());
+      receive(message);
     }
     for (const auto& message : station.tick(clock.now_s())) endpoint.publish(message);
     for (const auto& stream : station.take_streams()) {
@@ -277,9 +313,11 @@ int main(int argc, char** argv) {
     tp::time::HostSteadyClock clock;  // stamps comparable across the processes of this host
     tp::dds::DdsEndpoint endpoint(tp::dds::site_endpoint("operator_station", s.process, tp::transport::Direction::kUplink));
     tp::transport::ArrivalLog arrivals;
-    if (!wait_for_link(endpoint, clock, s.process, arrivals)) return 1;
+    auto first = wait_for_link(endpoint, clock, s.process, arrivals);
+    if (!first) return 1;
     tp::station::Station* live = display ? display->station.get() : station.get();
-    const int rc = live ? run_station(endpoint, clock, *live, s, in, arrivals) : run_link_check(endpoint, clock, s, arrivals);
+    const int rc = live ? run_station(endpoint, clock, *live, s, in, arrivals, std::move(*first))
+                        : run_link_check(endpoint, clock, s, arrivals);
     if (display) {  // the browsers see the end
       display->station->conclude(clock.now_s());
       display->server->flush(2.0);

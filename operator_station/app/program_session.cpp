@@ -48,6 +48,7 @@ double ProgramSession::stream_time_s(std::size_t index) const {
 }
 
 std::vector<transport::Message> ProgramSession::poll(double now_s) {
+  if (refusal_) return {};
   if (start_s_ < 0) {
     start_s_ = now_s;
     next_ready_s_ = now_s;
@@ -82,6 +83,15 @@ std::vector<SentStream> ProgramSession::take_streams() {
 }
 
 void ProgramSession::receive(const transport::Message& message, double now_s) {
+  const auto* state = std::get_if<transport::WorkcellState>(&message);
+  if (state && state->ack_seq >= supervisor_.next_seq() && !refusal_) {
+    // The workcell acknowledged a seq this program never gave: another station's mission. A
+    // written program starts a mission; it cannot take over one in progress (a live session
+    // joins it: it takes its model from the workcell), and its seqs would be taken for the
+    // other station's.
+    refusal_ = "the workcell is mid-mission (it acknowledged seq " + std::to_string(state->ack_seq) +
+               "): a written program cannot join it; a live session (--scenario with a plan) can";
+  }
   supervisor_.on_message(message, now_s);
 }
 
@@ -95,7 +105,7 @@ std::optional<double> ProgramSession::next_event_s(double now_s) const {
 }
 
 bool ProgramSession::done() const {
-  if (supervisor_.halted()) return true;
+  if (supervisor_.halted() || refusal_) return true;
   return next_stream_ == streams_.size() && supervisor_.idle();
 }
 
@@ -104,6 +114,7 @@ supervisor::RunSummary ProgramSession::summary() const {
   end.start_s = start_s_;
   end.operator_time_s = operator_time_s_;
   end.finished = next_stream_ == streams_.size();
+  end.failure = refusal_;
   return supervisor::summarize(supervisor_, end);
 }
 

@@ -11,6 +11,7 @@
 #include "operator_station/supervisor/supervisor.h"
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace teleprog::station {
@@ -43,7 +44,9 @@ class ProgramSession {
   /// The streams submitted since the last call.
   std::vector<SentStream> take_streams();
 
-  /// Every stream submitted and confirmed, or stopped by a remote error.
+  /// Every stream submitted and confirmed, or stopped by a remote error; or refused at once: the
+  /// workcell acknowledged a seq this program never gave: another station's mission (a written
+  /// program does not join one).
   bool done() const;
   /// The earliest time >= now_s at which poll() may send something without a new message (the
   /// operator closes the next stream, the supervisor sends or retransmits); nullopt: nothing
@@ -67,6 +70,7 @@ class ProgramSession {
   double start_s_ = -1;
   double next_ready_s_ = 0;  // when the operator has finished the next stream
   double operator_time_s_ = 0;
+  std::optional<std::string> refusal_;  // the workcell was mid-mission: nothing is sent
 };
 
 }  // namespace teleprog::station

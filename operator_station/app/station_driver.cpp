@@ -92,6 +92,7 @@ session::SessionConfig live_config(const session::SessionModel& model, const Sta
   config.environment_timeout_s = o.environment_timeout_s;
   config.report_timeout_s = o.report_timeout_s;
   config.max_recoveries = o.max_recoveries;
+  config.incarnation = o.incarnation;
   return config;
 }
 

@@ -42,6 +42,9 @@ struct StationOptions {
   int max_recoveries = session::SessionConfig{}.max_recoveries;
   /// The operator's pace for a written program [m/s] (ProgramSessionConfig).
   double operator_speed_m_per_s = 0.05;
+  /// This station's incarnation (session::SessionConfig::incarnation): the station process
+  /// takes its start time in ms, so that a restarted one can join the mission.
+  std::uint64_t incarnation = session::SessionConfig{}.incarnation;
 };
 
 /// The options for a run with `policy` ("teleprogramming" or "move-and-wait") over `link` (none:

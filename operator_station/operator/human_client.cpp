@@ -117,8 +117,10 @@ void HumanClient::next_step(filter::Mode mode, bool in_contact) {
 }
 
 session::SessionInput HumanClient::input(const session::SessionOutput& seen, double now_s) {
-  if (seen.recoveries != recoveries_seen_) {  // rolled back: she goes on from there, a new step
+  if (seen.recoveries != recoveries_seen_ || seen.joins != joins_seen_) {
+    // Rolled back, or joined a mission in progress: she goes on from there, a new step.
     recoveries_seen_ = seen.recoveries;
+    joins_seen_ = seen.joins;
     finish_ = false;  // the task goes on from the rollback
     next_step(seen.seen.mode, !seen.seen.contacts.empty());
   }

@@ -97,6 +97,7 @@ class HumanClient {
   int last_free_step_ = 0;
   std::size_t contacts_seen_ = 0;
   int recoveries_seen_ = 0;
+  int joins_seen_ = 0;
 };
 
 }  // namespace teleprog::human

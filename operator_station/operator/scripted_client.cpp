@@ -16,6 +16,12 @@ Plan non_empty(Plan plan) {
 ScriptedClient::ScriptedClient(Plan plan, const master::LoopParams& loop) : op_(non_empty(std::move(plan)), loop) {}
 
 session::SessionInput ScriptedClient::input(const session::SessionOutput& seen, double now_s) {
+  if (seen.joins != joins_seen_) {
+    // The station joined a mission in progress: E is where the workcell holds it. The step
+    // under way starts again from there.
+    joins_seen_ = seen.joins;
+    op_.restart_step(static_cast<std::size_t>(op_.current_step()));
+  }
   if (seen.recoveries != recoveries_seen_) {
     // The session corrected its model after a remote error: re-run the step it rolled back to.
     recoveries_seen_ = seen.recoveries;

@@ -26,6 +26,7 @@ class ScriptedClient {
  private:
   ScriptedOperator op_;
   int recoveries_seen_ = 0;
+  int joins_seen_ = 0;
 };
 
 }  // namespace teleprog::scripted

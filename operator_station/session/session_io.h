@@ -50,6 +50,9 @@ struct SubmittedStream {
 
 enum class Phase : std::uint8_t {
   kRunning,              ///< the operator works, commands flow
+  /// The workcell is mid-mission (a restarted station): the operator is held until the model is
+  /// the workcell's (OperatorControl kResync and its answer, station_session.h).
+  kJoining,
   kAwaitingEnvironment,  ///< a remote error: the operator is held until the model is corrected
   /// A remote error, the model corrected and rolled back: the operator is held until she resumes
   /// or aborts (SessionConfig::resume = kByOperator; StationSession::operator_resume/abort).
@@ -97,6 +100,9 @@ struct SessionOutput {
   std::optional<supervisor::RemoteError> remote_error;  ///< a remote error taken
   std::vector<transport::Message> uplink;  ///< to publish now
   int recoveries = 0;          ///< recoveries so far; each one asks the operator to restart_step
+  /// 1 once the station joined a mission in progress (Phase::kJoining): E jumped to where the
+  /// workcell holds it, so the operator goes on from there (a new step).
+  int joins = 0;
   std::optional<int> restart_step;  ///< the step (StepMark::id) the last recovery restarts
   std::string failure;         ///< kFailed: why
 

@@ -61,6 +61,7 @@ transport::Alert station_alert(transport::Alert::Severity severity, const std::s
 const char* to_string(Phase phase) {
   switch (phase) {
     case Phase::kRunning: return "running";
+    case Phase::kJoining: return "joining";
     case Phase::kAwaitingEnvironment: return "awaiting_environment";
     case Phase::kAwaitingOperator: return "awaiting_operator";
     case Phase::kFinished: return "finished";
@@ -113,6 +114,7 @@ void StationSession::refresh() {
   out_.stats = supervisor_.stats();
   out_.failure = failure_.value_or("");
   out_.recoveries = recoveries_;
+  out_.joins = joined_ ? 1 : 0;
   changes_.collect(supervisor_.commands(), out_.command_changes);
   refresh_display();
 }
@@ -120,6 +122,11 @@ void StationSession::refresh() {
 void StationSession::receive(const transport::Message& message, double now_s) {
   note_display_message(message, now_s);
   if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&message)) {
+    if (u->reason == "resync" && phase_ == Phase::kJoining) {
+      join_answer_ = *u;
+      updates_.receive(*u, true, site_);  // the remote site as it holds still for the join
+      return;
+    }
     // An answer to the station's request while it waits for one is the current state; a late
     // answer to a repeated request (slow links) is as old as any other update.
     const bool current = u->reason == "request" && phase_ == Phase::kAwaitingEnvironment && error_ &&
@@ -127,6 +134,10 @@ void StationSession::receive(const transport::Message& message, double now_s) {
     updates_.receive(*u, current, site_);
     if (current) env_deadline_s_ = -1;  // answered
     return;
+  }
+  if (const auto* state = std::get_if<transport::WorkcellState>(&message)) {
+    check_numbering(*state, now_s);
+    if (phase_ == Phase::kJoining) join_state_ = *state;
   }
   if (const auto* a = std::get_if<transport::Alert>(&message)) {
     received_alerts_.push_back(*a);
@@ -167,6 +178,7 @@ const SessionOutput& StationSession::poll(double now_s) {
   if (!failure_) {
     if (auto e = supervisor_.take_error()) begin_recovery(*e, now_s);
   }
+  if (!failure_ && phase_ == Phase::kJoining) step_join(now_s);
   if (!failure_ && phase_ == Phase::kAwaitingEnvironment) {
     if (env_deadline_s_ < 0) {
       finish_recovery(now_s);
@@ -203,6 +215,7 @@ std::optional<double> StationSession::next_event_s(double now_s) const {
   if (failure_) return next;
   if (phase_ == Phase::kRunning) earliest(next_cycle_s() - 1e-9);  // cycle_due's tolerance
   if (phase_ == Phase::kAwaitingEnvironment) earliest(env_deadline_s_ < 0 ? now_s : env_deadline_s_);
+  if (phase_ == Phase::kJoining) earliest(join_answered() ? now_s : join_deadline_s_);
   if (supervisor_.pending_error()) earliest(now_s);  // poll() takes it
   return next;
 }
@@ -340,9 +353,7 @@ void StationSession::trace_contacts(double t_s, int step_id) {
              now.empty() ? " none" : now);
 }
 
-std::uint64_t StationSession::next_seq() const {
-  return supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
-}
+std::uint64_t StationSession::next_seq() const { return supervisor_.next_seq(); }
 
 void StationSession::submit(cmdgen::GeneratedStream stream, double now_s) {
   SubmittedStream record;
@@ -427,6 +438,62 @@ void StationSession::resume_after_recovery(double now_s, int step) {
   t_loop_s_ = std::max(now_s, last_sample_s_);
   reports_.forget_through(error_->seq);
   error_.reset();
+}
+
+void StationSession::check_numbering(const transport::WorkcellState& state, double now_s) {
+  // The workcell acknowledged a seq this station never gave: another station's mission.
+  if (state.ack_seq < supervisor_.next_seq() || phase_ == Phase::kJoining || failure_) return;
+  if (phase_ == Phase::kRunning && supervisor_.commands().empty()) {
+    log::info("the workcell is mid-mission (it acknowledged seq {}): joining it", state.ack_seq);
+    phase_ = Phase::kJoining;
+    join_deadline_s_ = now_s;  // the next poll asks
+    return;
+  }
+  // Too late to join: this station numbered commands that the workcell takes for another's.
+  failure_ = "the workcell acknowledged seq " + std::to_string(state.ack_seq) +
+             ", beyond this station's commands (next " + std::to_string(supervisor_.next_seq()) +
+             "): another station's mission is in progress; this station stops (restart it to join)";
+  log::error("{}", *failure_);
+  phase_ = Phase::kFailed;
+}
+
+bool StationSession::join_answered() const {
+  // The state must be from the answer or after it: the arm holds still from then on.
+  return join_answer_ && join_state_ && join_state_->header.sent_s >= join_answer_->header.sent_s;
+}
+
+void StationSession::step_join(double now_s) {
+  if (join_answered()) {
+    finish_join(now_s);
+  } else if (now_s >= join_deadline_s_) {
+    out_.uplink.emplace_back(supervisor_.join_request(config_.incarnation, now_s));
+    join_deadline_s_ = now_s + config_.environment_timeout_s;
+  }
+}
+
+void StationSession::finish_join(double now_s) {
+  const transport::WorkcellState& state = *join_state_;
+  const Pose X_WE = to_pose(state.X_WE);
+  Grip grip;
+  const auto& sensed = updates_.sensed_current();
+  if (const auto o = sensed.find(state.grasped); !state.grasped.empty() && o != sensed.end()) {
+    grip = Grip{state.grasped, X_WE.inverse() * o->second};
+  }
+  site_.roll_back(X_WE, grip);  // E, the arm and the hand where the workcell holds them
+  site_changed_ = true;
+  gen_.reset();  // the workcell's frames, mode and tolerances are the old station's: state them again
+  const std::uint64_t ack_seq = join_answer_->related_seq;
+  out_.uplink.emplace_back(supervisor_.join(ack_seq, now_s));
+  const std::string text = "joined the mission in progress: the workcell had acknowledged seq " +
+                           std::to_string(ack_seq) + "; the model is the workcell's; commands from seq " +
+                           std::to_string(supervisor_.next_seq());
+  log::info("{}", text);
+  out_.alerts.push_back(station_alert(transport::Alert::Severity::kInfo, "joined", text, now_s));
+  phase_ = Phase::kRunning;
+  joined_ = true;
+  t_loop_s_ = std::max(t_loop_s_, now_s);
+  join_answer_.reset();
+  join_state_.reset();
 }
 
 bool StationSession::done() const {

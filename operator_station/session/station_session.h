@@ -37,6 +37,16 @@
 // the operator's contact motion; the remote's compliance absorbs the difference there), and at once
 // in a rollback (model_updates.h says which updates are stale).
 //
+// Joining a mission in progress (a restarted station). Every WorkcellState says where the
+// workcell stands in the numbering (ack_seq). One that acknowledges a seq this station never gave
+// means another station's mission: before this one submitted anything, it holds the operator
+// (Phase::kJoining), asks to join (OperatorControl kResync, repeated every environment_timeout_s),
+// and from the workcell's answer (an EnvironmentUpdate "resync" with every object, then a
+// WorkcellState) takes E, the arm, the objects and what the hand holds, and resumes the workcell at
+// transport::join_seq(ack_seq) (messages.h says why). After it submitted, it is too late: the
+// session fails at once rather than have its seqs taken for the other station's. The station
+// process and the rig hand the session what came through the link before its first cycle.
+//
 // A plain step object on injected time: no clock, thread or I/O (logging aside).
 
 #include "common/robot/robot_model.h"
@@ -92,6 +102,9 @@ struct SessionConfig {
   /// the environment [s] (the report leaves with the status; it trails it by its own
   /// serialisation on a slow link).
   double report_timeout_s = 2.0;
+  /// This station's incarnation, increasing across restarts of the station (the station process
+  /// takes its start time in ms): a workcell joins a restarted station only from a higher one.
+  std::uint64_t incarnation = 1;
 };
 
 class StationSession {
@@ -169,6 +182,13 @@ class StationSession {
   void refresh();
   void apply_staged_poses();
   void resume_after_recovery(double now_s, int step);
+  /// A WorkcellState acknowledging a seq this station never gave: join the mission when nothing
+  /// was submitted yet, else fail (too late to join safely).
+  void check_numbering(const transport::WorkcellState& state, double now_s);
+  /// Phase::kJoining at now_s: (re)sends the request, or joins once the answer is in.
+  void step_join(double now_s);
+  bool join_answered() const;
+  void finish_join(double now_s);
   /// The display's part of the output (station_session_operator.cpp).
   void refresh_display();
   void note_display_message(const transport::Message& message, double now_s);
@@ -194,6 +214,10 @@ class StationSession {
   ErrorReports reports_;                          // the workcell's error reports not yet used
   double env_deadline_s_ = -1;                    // when to (re)request the environment (-1: answered)
   int recoveries_ = 0;
+  double join_deadline_s_ = -1;                          // when to (re)send the join request
+  bool joined_ = false;
+  std::optional<transport::EnvironmentUpdate> join_answer_;  // the workcell's "resync" answer
+  std::optional<transport::WorkcellState> join_state_;   // the newest state while joining
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed or dropped
   std::optional<std::string> failure_;
   SessionFigures figures_;

@@ -358,6 +358,10 @@ transport::OperatorControl Supervisor::resume(double now_s) {
   if (!halted_) throw std::logic_error("resume without a remote error to resume from");
   halted_ = false;
   recovering_ = true;
+  return send_resume(now_s);
+}
+
+transport::OperatorControl Supervisor::send_resume(double now_s) {
   sender_.resync(next_seq_);
   transport::OperatorControl control;
   control.header = {config_.source, next_message_seq_++, now_s};
@@ -417,6 +421,21 @@ transport::OperatorControl Supervisor::abort(double now_s) {
   control.seq = next_seq_;
   sender_.on_other_sent(count_uplink(control), now_s);
   return control;
+}
+
+transport::OperatorControl Supervisor::join_request(std::uint64_t incarnation, double now_s) {
+  transport::OperatorControl control;
+  control.header = {config_.source, next_message_seq_++, now_s};
+  control.kind = transport::OperatorControl::Kind::kResync;
+  control.stream_id = incarnation;
+  sender_.on_other_sent(count_uplink(control), now_s);
+  return control;
+}
+
+transport::OperatorControl Supervisor::join(std::uint64_t workcell_ack_seq, double now_s) {
+  if (!commands_.empty()) throw std::logic_error("Supervisor::join: commands were submitted already");
+  next_seq_ = transport::join_seq(workcell_ack_seq);
+  return send_resume(now_s);
 }
 
 bool Supervisor::idle() const {

@@ -127,6 +127,17 @@ class Supervisor {
   transport::OperatorControl resume(double now_s);
   /// Abort: drops everything queued and in flight, halts the workcell for good.
   transport::OperatorControl abort(double now_s);
+  /// A (re)started station asks to join the mission in progress (OperatorControl kResync,
+  /// messages.h; `incarnation` increases across restarts); counted as uplink. The caller repeats
+  /// it until the workcell's answer comes, then calls join().
+  transport::OperatorControl join_request(std::uint64_t incarnation, double now_s);
+  /// Joins the mission at the workcell's ack_seq: the numbering starts at
+  /// transport::join_seq(ack_seq), and the returned resume says so to the workcell (resent like
+  /// any resume until a command after it is acknowledged).
+  /// @throws std::logic_error once a command was submitted.
+  transport::OperatorControl join(std::uint64_t workcell_ack_seq, double now_s);
+  /// The seq the next submitted command gets.
+  std::uint64_t next_seq() const { return next_seq_; }
 
   /// Every command submitted has a final state.
   bool idle() const;
@@ -152,6 +163,8 @@ class Supervisor {
   bool resume_unconfirmed() const;
   void resend_resume_if_due(double now_s);
   void send_resume_copy(double now_s);
+  /// A resume at next_seq_, sent now and kept for resends.
+  transport::OperatorControl send_resume(double now_s);
   void heartbeat(std::vector<transport::Message>& out, double now_s);
   void infer_failure(const transport::WorkcellState& state, double now_s);
   void on_failure(const transport::CommandStatus& status, double now_s);

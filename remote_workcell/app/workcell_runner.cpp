@@ -296,6 +296,7 @@ void WorkcellRunner::resume(std::uint64_t next_seq, std::vector<Message>& messag
   }
   log_->append(ExecutionLog::Event::kResync, receiver_.ack_seq() + 1);
   resumed_to_seq_ = next_seq;
+  join_pending_ = false;
   interpreter_.resume();
   failure_.reset();
   hold_armed_ = false;
@@ -314,13 +315,13 @@ std::vector<Message> WorkcellRunner::on_message(const Message& message) {
     switch (control->kind) {
       case Kind::kResume: resume(control->seq, messages); break;
       case Kind::kAbort:
+        // An abort names the station's next seq: one below the last resume is an earlier
+        // station's, still in the link when a restarted one joined.
+        if (control->seq < resumed_to_seq_) break;
         failure_.reset();
         emit(interpreter_.abort(time_s(), observe()), messages);
         break;
-      case Kind::kResync:
-        receiver_.resync(control->seq);
-        log_->append(ExecutionLog::Event::kResync, control->seq);
-        break;
+      case Kind::kResync: join(*control, messages); break;
       case Kind::kRequestEnvironment:
         if (failure_ && control->seq == failure_->status.seq) failure_.reset();  // the station knows
         messages.emplace_back(environment_update("request", control->seq, false));  // echoes the request
@@ -482,27 +483,57 @@ std::vector<Message> WorkcellRunner::step(double dt_s) {
       trace_.push_back({time_s(), sim_->X_WE(), sim_->wrench_S(), interpreter_.executing_seq()});
     }
     if (time_s() >= next_state_s_) {
-      transport::WorkcellState state;
-      state.header = {options_.source, state_seq_++, time_s()};
-      const auto q = sim_->q();
-      for (int j = 0; j < 6; ++j) state.q_rad[j] = q[j];
-      state.wrench_E = to_array(observe().wrench_E);
-      state.X_WE = pose_value(sim_->X_WE());
-      using C = transport::WorkcellState::Controller;
-      state.controller = interpreter_.halted() ? C::kError
-                         : controller_->running() ? C::kExecuting
-                                                  : C::kIdle;
-      state.last_done_seq = interpreter_.last_done_seq();
-      state.executing_seq = interpreter_.executing_seq();
-      state.queued_commands = static_cast<std::uint32_t>(interpreter_.queued());
-      const auto g = sim_->gripper();
-      state.gripper_closed = !g.grasped.empty();
-      state.gripper_width_m = g.opening_m;
+      auto state = workcell_state();
       messages.emplace_back(std::move(state));
       next_state_s_ += options_.state_period_s;
     }
   }
   return messages;
+}
+
+transport::WorkcellState WorkcellRunner::workcell_state() {
+  transport::WorkcellState state;
+  state.header = {options_.source, state_seq_++, time_s()};
+  const auto q = sim_->q();
+  for (int j = 0; j < 6; ++j) state.q_rad[j] = q[j];
+  state.wrench_E = to_array(observe().wrench_E);
+  state.X_WE = pose_value(sim_->X_WE());
+  using C = transport::WorkcellState::Controller;
+  state.controller = interpreter_.halted() ? C::kError : controller_->running() ? C::kExecuting : C::kIdle;
+  state.last_done_seq = interpreter_.last_done_seq();
+  state.executing_seq = interpreter_.executing_seq();
+  state.queued_commands = static_cast<std::uint32_t>(interpreter_.queued());
+  const auto g = sim_->gripper();
+  state.gripper_closed = !g.grasped.empty();
+  state.gripper_width_m = g.opening_m;
+  state.ack_seq = receiver_.ack_seq();
+  state.grasped = g.grasped;
+  return state;
+}
+
+void WorkcellRunner::join(const transport::OperatorControl& control, std::vector<Message>& messages) {
+  // A copy of the request of a station already joined: answered again while that station has
+  // not resumed (the answer may have been lost), ignored after; an earlier incarnation's copy
+  // is stale.
+  if (control.stream_id < joined_incarnation_ || (control.stream_id == joined_incarnation_ && !join_pending_)) return;
+  if (control.stream_id > joined_incarnation_) {
+    // The old station's operator is gone: what she queued is dropped, the arm holds where it is
+    // (the running command fails), and whatever of hers is still in the link is held until the
+    // new station's resume discards it.
+    const std::string why = "a restarted station joined the mission: holding position until its resume";
+    if (running_primitive_) controller_->stop(why, controller_input());
+    interpreter::Output out = interpreter_.abort(time_s(), observe());
+    for (auto& d : out.statuses) d.reason = "discarded: " + why;
+    out.alerts.push_back(alert(transport::Alert::Severity::kWarning, "station_joined", why));
+    emit(out, messages);
+    failure_.reset();  // the old station's failure: the new one never sent that command
+    joined_incarnation_ = control.stream_id;
+    join_pending_ = true;
+  }
+  auto answer = environment_update("resync", receiver_.ack_seq(), false);
+  answer.header.seq = env_seq_++;
+  messages.emplace_back(std::move(answer));
+  messages.emplace_back(workcell_state());
 }
 
 std::vector<TraceRow> WorkcellRunner::take_trace() {

@@ -128,6 +128,9 @@ class WorkcellRunner {
                std::vector<transport::Message>& messages);
   /// The operator's resume at next_seq (stale copies of an earlier one are ignored).
   void resume(std::uint64_t next_seq, std::vector<transport::Message>& messages);
+  /// A restarted station joins (OperatorControl kResync, messages.h): halt, discard, answer.
+  void join(const transport::OperatorControl& control, std::vector<transport::Message>& messages);
+  transport::WorkcellState workcell_state();
   void repeat_failure(std::vector<transport::Message>& messages);
   void watch_link(std::vector<transport::Message>& messages);
   void log_status(const transport::CommandStatus& status);
@@ -165,6 +168,8 @@ class WorkcellRunner {
   double last_uplink_s_ = 0.0;      // when the last uplink message arrived
   std::uint64_t resumed_to_seq_ = 0;  // the last resume acted on: copies at or below it are ignored
   std::uint64_t halted_at_seq_ = 0;  // the highest failed seq: resumes at or below it are stale
+  std::uint64_t joined_incarnation_ = 0;  // the last station that joined (kResync's stream_id)
+  bool join_pending_ = false;             // it joined and has not resumed yet
   struct Failure {
     transport::CommandStatus status;
     double next_s;    // when it goes again

@@ -41,3 +41,11 @@ add_test(NAME distributed_soak_executes_every_command_exactly_once
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domain 144)
 set_tests_properties(distributed_soak_executes_every_command_exactly_once PROPERTIES
   LABELS integration TIMEOUT 420)
+
+# A station restarted mid-task joins the mission (issue 19 item 4): the first station is killed, a
+# second one takes the workcell's state and finishes; nothing runs twice by the workcell's log.
+add_test(NAME a_restarted_station_joins_the_mission_and_nothing_runs_twice
+  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/station_restart_test.py
+          --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 160 161)
+set_tests_properties(a_restarted_station_joins_the_mission_and_nothing_runs_twice PROPERTIES
+  LABELS integration TIMEOUT 300)

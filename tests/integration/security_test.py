@@ -2,8 +2,8 @@
 """DDS Security on the inter-site topics (issue 19 item 5), in the loopback namespace.
 
 scripts/make-certs makes two credential sets: the deployment's and another CA's. Two phases run
-link_emulator, remote_workcell (scenarios/table_touch.yaml) and operator_station (its written
-teleprogram) over configs/links/test_short.yaml while two intruders (tests/integration/dds_probe:
+link_emulator, remote_workcell (scenarios/table_slide.yaml) and operator_station (its live plan) over
+configs/links/test_short.yaml while two intruders (tests/integration/dds_probe:
 one without credentials, one with a gateway's certificate, governance and permissions of the
 other CA) join both domains, read every inter-site topic and keep publishing a command stream of their own (a Move), and
 a raw socket captures every packet on the loopback interface:
@@ -12,7 +12,9 @@ a raw socket captures every packet on the loopback interface:
     teleprogram's symbolic forces (F_contact, F_slide) never appear in the captured bytes;
   - the control, without --security: the same intruder reads the commands, gets its own Move
     executed by the workcell, and the symbols are in the captured bytes. So the checks of the
-    secured phase can fail.
+    secured phase can fail. (The station then finds the workcell mid-mission, the intruder's
+    Move having taken seq 1, and joins it rather than have its own seq 1 taken for the
+    intruder's.)
 Every process the test starts is stopped by it."""
 import csv
 import json
@@ -26,7 +28,7 @@ import time
 
 from harness import Checker, arguments, stop
 
-SECRETS = [b"F_contact", b"F_slide"]  # strings of scenarios/table_touch.tp, CDR strings in a stream
+SECRETS = [b"F_contact", b"F_slide"]  # symbols of table_slide's commands, CDR strings in a stream
 
 
 class Capture(threading.Thread):
@@ -83,7 +85,7 @@ def run_phase(args, tmp, secured, good, rogue):
             [bin_("link_emulator"), "--profile", src("configs/links/test_short.yaml"), "--domain-a", str(a),
              "--domain-b", str(b), "--duration", "150"] + sec, stderr=logs["link"]))
         procs.append(subprocess.Popen(
-            [bin_("remote_workcell"), "--scenario", src("scenarios/table_touch.yaml"), "--domain", str(b),
+            [bin_("remote_workcell"), "--scenario", src("scenarios/table_slide.yaml"), "--domain", str(b),
              "--received-csv", received_csv, "--duration", "150"] + sec, stderr=logs["workcell"]))
         intruders = {"no credentials": []}
         if secured:
@@ -97,8 +99,8 @@ def run_phase(args, tmp, secured, good, rogue):
             procs.append(probes[name][0])
         time.sleep(2.0)  # the intruders are there before the first command
         station = subprocess.run(
-            [bin_("operator_station"), "--domain", str(a), "--program", src("scenarios/table_touch.tp"),
-             "--scenario", src("scenarios/table_touch.yaml"), "--link", src("configs/links/test_short.yaml"),
+            [bin_("operator_station"), "--domain", str(a), "--scenario", src("scenarios/table_slide.yaml"),
+             "--link", src("configs/links/test_short.yaml"),
              "--report", report, "--peer-timeout", "60", "--duration", "120"] + sec,
             stdout=logs["station"], stderr=subprocess.STDOUT, timeout=200)
         time.sleep(1.0)

@@ -52,7 +52,7 @@ workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::
 InProcessRig::InProcessRig(const scenario::Scenario& scenario, const link::LinkProfile& profile,
                            station::Station& station, RigOptions options)
     : scenario_(scenario),
-      station_(station),
+      station_(&station),
       options_(std::move(options)),
       parts_(std::make_unique<Parts>(profile, options_.seed)),
       workcell_(std::make_unique<workcell::WorkcellRunner>(scenario, scenario.robot.model,
@@ -73,6 +73,13 @@ void InProcessRig::restart_workcell() {
   restart_offset_s_ = parts_->clock.now_s();
 }
 
+void InProcessRig::replace_station(station::Station& station) {
+  station_ = &station;
+  // As a station process does, the new one starts once a workcell state came through the link.
+  // What the old one had handed the link stays in flight.
+  link_up_ = false;
+}
+
 bool InProcessRig::tick() {
   transport::Endpoint& to_station = parts_->channel.station();
   transport::Endpoint& to_workcell = parts_->channel.workcell();
@@ -82,16 +89,16 @@ bool InProcessRig::tick() {
                                                                         transport::Direction::kDownlink));
     // As the station process does: start once a workcell state came through the link.
     link_up_ = link_up_ || std::holds_alternative<transport::WorkcellState>(m);
-    station_.receive(m, now_s);
+    station_->receive(m, now_s);
   }
   deliver_link_statistics(now_s);
-  if (link_up_ && station_.done()) return true;  // before the workcell steps on
+  if (link_up_ && station_->done()) return true;  // before the workcell steps on
   if (link_up_) {
-    for (const auto& m : station_.tick(now_s)) to_station.publish(m);
-    for (const auto& s : station_.take_streams()) {
+    for (const auto& m : station_->tick(now_s)) to_station.publish(m);
+    for (const auto& s : station_->take_streams()) {
       if (options_.on_stream) options_.on_stream(s);
     }
-    if (auto e = station_.take_error()) errors_.push_back(std::move(*e));
+    if (auto e = station_->take_error()) errors_.push_back(std::move(*e));
   }
   transport::DownlinkQueue& downlink = parts_->downlink;
   for (const auto& m : to_workcell.take()) {
@@ -111,7 +118,7 @@ void InProcessRig::jump_idle(double max_time_s) {
   if (const auto release_s = parts_->downlink.next_release_s()) {  // the workcell's sends, paced to the link
     link_next_s = link_next_s ? std::min(*link_next_s, *release_s) : *release_s;
   }
-  const double until_s = idle_until_s(link_next_s, link_up_ ? station_.next_event_s(now_s) : std::nullopt,
+  const double until_s = idle_until_s(link_next_s, link_up_ ? station_->next_event_s(now_s) : std::nullopt,
                                       workcell_->next_own_event_s(), dt_s, max_time_s);
   const std::int64_t ticks = idle_ticks(std::llround(now_s / dt_s), dt_s, until_s);
   if (ticks <= 0) return;
@@ -146,17 +153,17 @@ void InProcessRig::deliver_link_statistics(double now_s) {
   for (const auto direction : {transport::Direction::kUplink, transport::Direction::kDownlink}) {
     transport::LinkStatistics stats = parts_->channel.statistics(direction);
     stats.header = {"link", link_stats_seq_++, now_s};
-    station_.receive(stats, now_s);
+    station_->receive(stats, now_s);
   }
   next_link_stats_s_ = now_s + options_.link_stats_period_s;
 }
 
 station::RunReport InProcessRig::report() const {
   station::RunReport report;
-  station_.fill(report);
+  station_->fill(report);
   report.downlink_bytes = downlink_bytes_;
-  if (const session::StationSession* live = station_.live()) {
-    station::fill_final_pose(station_, workcell_->observe().X_WE, report);
+  if (const session::StationSession* live = station_->live()) {
+    station::fill_final_pose(*station_, workcell_->observe().X_WE, report);
     // The operator's model of every movable object against where it really is.
     report.final_object_errors.emplace();
     const master::Observation& seen = live->output().seen;

@@ -70,6 +70,10 @@ class InProcessRig {
   /// over the link; what the old one had not yet handed the link is lost with it.
   /// @throws std::logic_error without an execution log.
   void restart_workcell();
+  /// The station process restarts now: `station` (a new one, alive as long as the rig runs)
+  /// takes over the link once a workcell state reaches it; the old one is no longer called, and
+  /// what it had handed the link stays in flight.
+  void replace_station(station::Station& station);
   /// Every remote error the station took, in order.
   const std::vector<supervisor::RemoteError>& errors() const { return errors_; }
 
@@ -85,7 +89,7 @@ class InProcessRig {
   void jump_idle(double max_time_s);
   struct Parts;
   const scenario::Scenario& scenario_;
-  station::Station& station_;
+  station::Station* station_;
   RigOptions options_;
   std::unique_ptr<Parts> parts_;
   std::unique_ptr<workcell::WorkcellRunner> workcell_;

@@ -104,7 +104,11 @@ function onFrame(f) {
     showBanner(`Remote error at command ${e.seq} (${e.op}): ${e.reason}. The station holds you and rolls the model back; then resume or abort.`);
     beep();
   }
-  if (f.phase === 'running' && state.lastPhase && state.lastPhase.startsWith('awaiting')) $('banner').hidden = true;  // resumed
+  if (f.phase === 'joining' && state.lastPhase !== 'joining') {
+    showBanner('The workcell is already at work on a mission this station did not start: holding you until the model is the workcell\'s (one round trip).');
+  }
+  const held = state.lastPhase && (state.lastPhase.startsWith('awaiting') || state.lastPhase === 'joining');
+  if (f.phase === 'running' && held) $('banner').hidden = true;  // resumed, or joined
   state.lastPhase = f.phase;
   if (f.link.length && (!state.linkNow || f.link[0].sent_s !== state.linkNow[0].sent_s)) {
     state.linkPrev = state.linkNow || [];

@@ -229,5 +229,12 @@ TEST(ReliableProtocol, EveryCommandArrivesExactlyOnceAndNoAcknowledgedMessageIsR
   EXPECT_EQ(resent_after_ack, 0);
 }
 
+TEST(JoinSeq, AJoiningStationNumbersFromTheNextMultipleOf2To32AboveTheWorkcellsAck) {
+  EXPECT_EQ(join_seq(0), std::uint64_t{1} << 32);
+  EXPECT_EQ(join_seq((std::uint64_t{1} << 32) - 1), std::uint64_t{1} << 32);
+  EXPECT_EQ(join_seq(std::uint64_t{1} << 32), std::uint64_t{2} << 32);
+  EXPECT_THROW(join_seq(~std::uint64_t{0}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace teleprog::transport

@@ -341,5 +341,86 @@ TEST(StationSession, ANegativeRecoveryLimitIsRejectedNamingTheField) {
   }
 }
 
+/// A WorkcellState sent at sent_s with the flange pointing down at p_W and ack_seq.
+transport::WorkcellState workcell_state(double sent_s, std::uint64_t ack_seq, const Vector3& p_W) {
+  transport::WorkcellState st;
+  st.header = {"workcell", 1, sent_s};
+  st.ack_seq = ack_seq;
+  st.last_done_seq = ack_seq > 2 ? ack_seq - 2 : 0;
+  st.X_WE.p_m = {p_W.x(), p_W.y(), p_W.z()};
+  st.X_WE.q_wxyz = {0, 1, 0, 0};  // rpy (pi, 0, 0): the flange down
+  return st;
+}
+
+const transport::OperatorControl* find_control(const std::vector<transport::Message>& messages,
+                                               transport::OperatorControl::Kind kind) {
+  for (const auto& m : messages) {
+    if (const auto* c = std::get_if<transport::OperatorControl>(&m); c && c->kind == kind) return c;
+  }
+  return nullptr;
+}
+
+TEST(StationSession, AStationThatFindsTheWorkcellMidMissionHoldsTheOperatorAndJoinsFromTheWorkcellsState) {
+  using Kind = transport::OperatorControl::Kind;
+  Bench b(kTableSlide);
+  const Vector3 p_W(0.60, -0.10, 0.25);  // where the old station's commands left the flange
+  b.session.receive(workcell_state(0.4, 7, p_W), 0.5);
+  const SessionOutput* out = &b.session.poll(0.5);
+  EXPECT_EQ(out->phase, Phase::kJoining);
+  const transport::OperatorControl* ask = find_control(out->uplink, Kind::kResync);
+  ASSERT_NE(ask, nullptr);
+  EXPECT_EQ(ask->stream_id, SessionConfig{}.incarnation);
+  EXPECT_FALSE(b.session.cycle_due(5.0)) << "the operator is held";
+  EXPECT_EQ(find_control(b.session.poll(5.0).uplink, Kind::kResync), nullptr) << "not before the timeout";
+  EXPECT_NE(find_control(b.session.poll(10.6).uplink, Kind::kResync), nullptr) << "asked again (no answer)";
+  // The answer: the table sensed 2 mm low, then the state taken with it. A state older than the
+  // answer does not complete it.
+  transport::EnvironmentUpdate answer = table_sensed(-0.002, "resync", 7);
+  answer.header.sent_s = 11.0;
+  b.session.receive(workcell_state(10.9, 7, p_W), 12.0);
+  b.session.receive(answer, 12.0);
+  EXPECT_EQ(b.session.poll(12.0).phase, Phase::kJoining);
+  b.session.receive(workcell_state(11.0, 7, p_W), 12.1);
+  out = &b.session.poll(12.1);
+  EXPECT_EQ(out->phase, Phase::kRunning);
+  const transport::OperatorControl* resume = find_control(out->uplink, Kind::kResume);
+  ASSERT_NE(resume, nullptr);
+  EXPECT_EQ(resume->seq, std::uint64_t{1} << 32) << "above anything the old station can have in the link";
+  EXPECT_LT((out->seen.X_WE.translation() - p_W).norm(), 1e-9) << "E is where the workcell holds it";
+  EXPECT_NEAR(table_z(b.session), 0.043, 1e-12);
+  bool told = false;
+  for (const auto& a : out->alerts) told = told || a.code == "joined";
+  EXPECT_TRUE(told);
+  // The operator goes on; her first command is numbered from the join.
+  b.now_s = 12.1;
+  b.approach();
+  ASSERT_FALSE(b.streams.empty());
+  EXPECT_EQ(b.streams.front().first_seq, std::uint64_t{1} << 32);
+}
+
+TEST(StationSession, AStationThatSubmittedAlreadyFailsAtOnceWhenTheWorkcellAcknowledgesAnotherStationsSeqs) {
+  Bench b(kTableSlide);
+  b.approach();
+  ASSERT_FALSE(b.streams.empty());
+  const std::uint64_t next = b.session.commands().back().seq + 1;
+  b.session.receive(workcell_state(b.now_s, next, Vector3(0.65, -0.15, 0.30)), b.now_s);
+  const SessionOutput& out = b.session.poll(b.now_s);
+  EXPECT_EQ(out.phase, Phase::kFailed);
+  EXPECT_NE(out.failure.find("another station's mission"), std::string::npos) << out.failure;
+  EXPECT_TRUE(out.uplink.empty()) << "nothing more goes up";
+  EXPECT_TRUE(b.session.done());
+}
+
+TEST(StationSession, AStationThatFindsAFreshWorkcellStartsAtSeqOneWithoutJoining) {
+  Bench b(kTableSlide);
+  b.session.receive(workcell_state(0.4, 0, Vector3(0.65, -0.15, 0.30)), 0.5);
+  const SessionOutput& out = b.session.poll(0.5);
+  EXPECT_EQ(out.phase, Phase::kRunning);
+  EXPECT_EQ(find_control(out.uplink, transport::OperatorControl::Kind::kResync), nullptr);
+  b.approach();
+  ASSERT_FALSE(b.streams.empty());
+  EXPECT_EQ(b.streams.front().first_seq, 1u);
+}
+
 }  // namespace
 }  // namespace teleprog::session

@@ -1,7 +1,8 @@
 // The workcell over a link that loses, reorders and goes silent: a halted workcell holds what
 // arrives until the operator's resume (stale copies of a resume ignored), an unanswered failure
 // goes again, the link-loss watchdog holds the robot until the operator resumes, and a restart on
-// the execution log loses no acknowledged command and executes none twice.
+// the execution log loses no acknowledged command and executes none twice; a restarted station
+// joins mid-mission and nothing of the old one still in the link runs.
 #include "remote_workcell/app/workcell_runner.h"
 
 #include "common/lang/parser.h"
@@ -52,6 +53,21 @@ transport::OperatorControl control(transport::OperatorControl::Kind kind, std::u
   c.kind = kind;
   c.seq = seq;
   return c;
+}
+
+/// A restarted station's request to join (its incarnation in stream_id).
+transport::OperatorControl join_request(std::uint64_t incarnation) {
+  transport::OperatorControl c = control(transport::OperatorControl::Kind::kResync, 0);
+  c.stream_id = incarnation;
+  return c;
+}
+
+/// The "resync" answer among `ms` (nullptr: none).
+const transport::EnvironmentUpdate* join_answer(const std::vector<Message>& ms) {
+  for (const auto& m : ms) {
+    if (const auto* u = std::get_if<transport::EnvironmentUpdate>(&m); u && u->reason == "resync") return u;
+  }
+  return nullptr;
 }
 
 std::vector<transport::CommandStatus> statuses(const std::vector<Message>& ms) {
@@ -237,6 +253,61 @@ TEST(LinkSafety, ARestartOnTheExecutionLogLosesNoAcknowledgedCommandAndExecutesN
   EXPECT_EQ(after.commands.at(5).final_event, 'D');
   EXPECT_EQ(after.commands.at(1).final_event, 'D');
   EXPECT_EQ(after.commands.at(2).final_event, 'F');
+}
+
+}  // namespace
+}  // namespace teleprog::workcell
+
+namespace teleprog::workcell {
+namespace {
+
+TEST(LinkSafety, ARestartedStationJoinsMidMissionAndNothingOfTheOldStationStillInTheLinkRuns) {
+  WorkcellRunner w(table_scenario(), puma());
+  run_for(w, 0.2);
+  // The old station: a long motion running, two more queued.
+  w.on_message(stream(1, 1, {"Move (<0, 0.15, 0>, 0)", "Move (<0, 0, 0.01>, 0)", "Move (<0, 0, 0.01>, 0)"}));
+  run_for(w, 0.5);
+  // It dies; the new station (incarnation 2) asks to join.
+  const auto joined = w.on_message(join_request(2));
+  const transport::EnvironmentUpdate* answer = join_answer(joined);
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->related_seq, 3u) << "the workcell's ack_seq";
+  EXPECT_FALSE(answer->objects.empty()) << "the whole site";
+  const transport::WorkcellState* state = nullptr;
+  for (const auto& m : joined) state = state ? state : std::get_if<transport::WorkcellState>(&m);
+  ASSERT_NE(state, nullptr);
+  EXPECT_EQ(state->ack_seq, 3u);
+  EXPECT_TRUE(w.halted());
+  run_for(w, 0.5);
+  EXPECT_EQ(w.results()[0].status, "failed") << "the running motion stopped where it was";
+  EXPECT_EQ(w.results()[1].status, "discarded");
+  EXPECT_EQ(w.results()[2].status, "discarded");
+  const geometry::Vector3 held = w.observe().X_WE.translation();
+  // The old station's last message, still in the link, arrives: held, never run.
+  EXPECT_TRUE(statuses(w.on_message(stream(2, 4, {"Move (<0, 0, 0.02>, 0)"}))).empty());
+  // A copy of the join request repeats the answer (the first may be lost) and changes nothing.
+  EXPECT_NE(join_answer(w.on_message(join_request(2))), nullptr);
+  const std::uint64_t first = transport::join_seq(3);
+  EXPECT_EQ(first, std::uint64_t{1} << 32);
+  w.on_message(control(transport::OperatorControl::Kind::kResume, first));
+  EXPECT_FALSE(w.halted());
+  run_for(w, 1.0);
+  EXPECT_LT((w.observe().X_WE.translation() - held).norm(), 1e-3) << "the old station's seq 4 never ran";
+  // Late copies: of the old station's stream, its abort, the join request; an older incarnation.
+  w.on_message(stream(2, 4, {"Move (<0, 0, 0.02>, 0)"}));
+  w.on_message(control(transport::OperatorControl::Kind::kAbort, 5));
+  EXPECT_EQ(join_answer(w.on_message(join_request(2))), nullptr) << "joined and resumed: a stale copy";
+  EXPECT_EQ(join_answer(w.on_message(join_request(1))), nullptr) << "an earlier incarnation";
+  EXPECT_FALSE(w.halted());
+  // The new station's first command runs.
+  w.on_message(stream(1, first, {"Move (<0, 0, 0.02>, 0)"}));
+  run_for(w, 3.0);
+  ASSERT_EQ(w.results().back().seq, first);
+  EXPECT_EQ(w.results().back().status, "done") << w.results().back().reason;
+  EXPECT_NEAR((w.observe().X_WE.translation() - held).z(), 0.02, 2e-3);
+  for (const auto& r : w.results()) {
+    if (r.seq == 4) EXPECT_EQ(r.status, "discarded") << "the old in-flight command never ran";
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The live station and the workcell in one process over hard links (issue 19): heavy loss with
 // duplication, reordering and outages; an 80 bit/s acoustic modem; a link that goes silent; a
-// workcell restarted mid-task; thousands of commands. Short versions for CI; the long ones are
+// workcell restarted mid-task; a station restarted mid-task that joins the mission; thousands of
+// commands. Short versions for CI; the long ones are
 // tools/experiments/link_stress.py and `teleprog soak` (docs/link_model.md, "Command transfer").
 #include "common/link_profile/link_profile.h"
 #include "common/scenario/scenario.h"
@@ -108,6 +109,53 @@ TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesN
   for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
   // Every command the station counts as done was done at the workcell, once.
   for (const auto& c : station->commands()) {
+    if (c.state != supervisor::CommandState::kDone) continue;
+    ASSERT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
+    EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
+  }
+  std::remove(log.c_str());
+}
+
+TEST(LinkStress, ARestartedStationJoinsMidTaskFromTheWorkcellsStateAndNothingRunsTwice) {
+  const std::string log = TELEPROG_BINARY_DIR "/link_stress_station_restart.log";
+  std::remove(log.c_str());
+  const auto profile = link::load_profile(link_path("earth_moon"));
+  const auto s = scenario::load_scenario(scenario_path("table_slide"));
+  auto first = station::make_station(s, std::nullopt,
+                                     station::options_for("teleprogramming", profile, &dds::link_frame_size));
+  RigOptions rig_options;
+  rig_options.execution_log = log;
+  InProcessRig rig(s, profile, *first, rig_options);
+  // At 7 s the workcell has the whole task: the join stops the lift-off under way. (Joined where
+  // the slide left the tool on the table, the plan, run again from its first step, a free
+  // move_to, stays frozen in the contact: a scripted plan starts in free space; see the note.)
+  ASSERT_FALSE(rig.run(7.0)) << "mid-task";
+  // The station process restarts: a new one with a higher incarnation, the same scenario's plan.
+  auto o = station::options_for("teleprogramming", profile, &dds::link_frame_size);
+  o.incarnation = 2;
+  auto second = station::make_station(s, std::nullopt, o);
+  rig.replace_station(*second);
+  const session::StationSession& session = *second->live();
+  bool joining = false;
+  bool done = false;
+  while (!done && rig.now_s() < 60.0 && !(joining && session.output().phase == session::Phase::kRunning)) {
+    joining = joining || session.output().phase == session::Phase::kJoining;
+    done = rig.run(rig.now_s() + 0.01);
+  }
+  ASSERT_TRUE(joining) << "the workcell was mid-mission";
+  ASSERT_EQ(session.output().phase, session::Phase::kRunning) << "joined";
+  // The model is the workcell's as it holds still for the join (the resume is on its way).
+  const geometry::Pose X_WE_remote = rig.workcell().observe().X_WE;
+  EXPECT_LT((session.output().seen.X_WE.translation() - X_WE_remote.translation()).norm(), 1e-4);
+  ASSERT_TRUE(rig.run(600));
+  EXPECT_TRUE(second->summary().success) << second->summary().failure_reason;
+  // Where the plan puts the flange, as closely as a run without the restart (3.6 mm there).
+  EXPECT_LT(rig.report().final_pose_error_m.value_or(1.0), 0.01);
+  const workcell::ExecutionReplay replay = workcell::replay_execution_log(log);
+  for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
+  ASSERT_FALSE(second->commands().empty());
+  for (const auto& c : second->commands()) {
+    EXPECT_GE(c.seq, std::uint64_t{1} << 32) << "numbered above anything the first station sent";
     if (c.state != supervisor::CommandState::kDone) continue;
     ASSERT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
     EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
