@@ -60,11 +60,11 @@ std::vector<transport::Message> ProgramSession::poll(double now_s) {
   }
   // The operator closes a stream once she performed its motions in the virtual world (§8).
   while (next_stream_ < streams_.size() && now_s >= next_ready_s_ && !supervisor_.halted()) {
-    const auto& stream = streams_[next_stream_];
+    auto& stream = streams_[next_stream_];
     SentStream sent;
-    sent.first_seq = supervisor_.commands().empty() ? 1 : supervisor_.commands().back().seq + 1;
+    sent.first_seq = supervisor_.next_seq();
     sent.id = supervisor_.submit(stream.commands, now_s);
-    sent.commands = stream.commands;
+    sent.commands = std::move(stream.commands);  // handed on: a long program is not kept twice
     if (sent.id != 0) sent_.push_back(std::move(sent));
     ++next_stream_;
     if (next_stream_ < streams_.size()) {

@@ -43,6 +43,7 @@ void stats_from(const nlohmann::json& j, supervisor::SupervisorStats& s) {
   s.retransmissions = j.at("retransmissions").get<std::uint64_t>();
   s.statuses_inferred = j.at("statuses_inferred").get<std::uint64_t>();
   s.uplink_bytes = j.at("uplink_bytes").get<std::uint64_t>();
+  s.stream_bytes = j.value("stream_bytes", std::uint64_t{0});  // reports before it had none
 }
 
 RunReport from_json(const nlohmann::json& j) {
@@ -100,6 +101,7 @@ std::string to_json(const RunReport& r) {
   j["retransmissions"] = s.stats.retransmissions;
   j["statuses_inferred"] = s.stats.statuses_inferred;
   j["uplink_bytes"] = s.stats.uplink_bytes;
+  j["stream_bytes"] = s.stats.stream_bytes;
   j["downlink_bytes"] = r.downlink_bytes;
   j["unwanted_collisions"] = optional_json(r.unwanted_collisions);
   j["arm_refusals"] = optional_json(r.arm_refusals);

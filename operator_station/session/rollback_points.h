@@ -30,9 +30,13 @@ class RollbackPoints {
   std::optional<Grip> grip_at(int step_id) const;
   /// The step's mark as first given (nullptr: never marked).
   const StepMark* mark(int step_id) const;
+  /// Samples kept (those a later stream's end may still fall among).
+  std::size_t samples_kept() const { return sample_steps_.size(); }
 
  private:
   int step_at(double t_s) const;
+  /// The first sample later than t_s.
+  std::vector<std::pair<double, int>>::const_iterator after(double t_s) const;
 
   std::map<int, StepMark> marks_;
   std::map<int, Grip> grip_at_step_;

@@ -62,6 +62,16 @@ transport::SenderConfig sender_config(const SupervisorConfig& c) {
   return transport::sender_config_for(c.retransmit_timeout_s, c.uplink, "SupervisorConfig.retransmit_timeout_s");
 }
 
+/// Sent: the sender keeps the wire copy a resend needs; the tracked command keeps what the report
+/// and the display read (op, seq), so that a long mission does not keep every argument twice.
+void release_arguments(lang::Command& c) {
+  lang::Command kept;
+  kept.op = c.op;
+  kept.seq = c.seq;
+  kept.pos = c.pos;
+  c = std::move(kept);
+}
+
 }  // namespace
 
 Supervisor::Supervisor(SupervisorConfig config)
@@ -134,6 +144,7 @@ void Supervisor::commit_sent(transport::CommandStream& message, std::size_t coun
   for (std::size_t i = next_unsent_; i < next_unsent_ + count; ++i) {
     commands_[i].state = CommandState::kSent;
     commands_[i].sent_s = now_s;
+    release_arguments(commands_[i].command);
   }
   sender_.on_sent(message, bytes, now_s);
   // The resume's timer runs from the first stream that needs it: what the workcell executes

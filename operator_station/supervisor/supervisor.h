@@ -44,6 +44,8 @@ struct TrackedCommand {
   std::uint64_t seq = 0;
   std::uint64_t stream_id = 0;
   std::uint32_t index_in_stream = 0;
+  /// The command as submitted; once sent, only its op, seq and position (the sender keeps the
+  /// wire copy a resend needs).
   lang::Command command;
   CommandState state = CommandState::kQueued;
   double submitted_s = 0, sent_s = -1, started_s = -1, finished_s = -1;

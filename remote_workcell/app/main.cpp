@@ -170,6 +170,7 @@ int serve(const Settings& s, const std::optional<tp::scenario::Scenario>& scenar
     runner_options.state_period_s = 1.0 / s.state_rate_hz;
     runner_options.watchdog_s = s.watchdog_s;
     runner_options.execution_log = s.exec_log;
+    runner_options.keep_results = false;  // serving a mission of any length: the log is the record
     runner = std::make_unique<tp::workcell::WorkcellRunner>(*scenario, scenario->robot.model, runner_options);
   }
   tp::transport::DownlinkQueue downlink = downlink_queue(link);

@@ -177,7 +177,7 @@ void WorkcellRunner::record(const CommandStatus& status, const lang::Command* co
     r.stream_id = status.stream_id;
     r.seq = status.seq;
     r.index = status.index_in_stream;
-    if (command != nullptr) r.text = lang::print(*command);
+    if (command != nullptr && options_.keep_results) r.text = lang::print(*command);
     results_.push_back(r);
     it = result_index_.emplace(status.seq, results_.size() - 1).first;
   }
@@ -196,6 +196,21 @@ void WorkcellRunner::record(const CommandStatus& status, const lang::Command* co
       r.final_wrench = status.wrench_E;
     }
   }
+  if (!options_.keep_results && status.state != CommandStatus::State::kAccepted &&
+      status.state != CommandStatus::State::kStarted) {
+    forget_result(it);
+  }
+}
+
+void WorkcellRunner::forget_result(std::map<std::uint64_t, std::size_t>::iterator it) {
+  // The last row takes the freed place.
+  const std::size_t index = it->second;
+  if (index + 1 != results_.size()) {
+    results_[index] = std::move(results_.back());
+    result_index_[results_[index].seq] = index;
+  }
+  results_.pop_back();
+  result_index_.erase(it);
 }
 
 void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& messages) {

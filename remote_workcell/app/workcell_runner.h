@@ -44,6 +44,10 @@ struct RunnerOptions {
   /// none runs twice and the station learns the fate of each. "": no log.
   std::string execution_log;
   std::string source = "workcell";
+  /// Keep a CommandResult row for every command (results(): --results, tests). Off, a row goes
+  /// once its command is final, so that a workcell serving a long mission does not grow with it
+  /// (the execution log is the record).
+  bool keep_results = true;
   /// Initial joints; default: the flange pointing down above the first fixed object.
   std::optional<robot::Joints> q0;
 };
@@ -112,6 +116,7 @@ class WorkcellRunner {
   /// [rad/s, m/s]: over a 0.5 s jump such a drift stays below a micrometre.
   static constexpr double kRestSpeed = 1e-6;
   bool halted() const { return interpreter_.halted(); }
+  /// One row per command (RunnerOptions::keep_results; else only the commands not yet final).
   const std::vector<CommandResult>& results() const { return results_; }
   /// Enables recording a TraceRow every physics step.
   void enable_trace(bool on) { trace_on_ = on; }
@@ -123,6 +128,8 @@ class WorkcellRunner {
 
  private:
   void record(const transport::CommandStatus& status, const lang::Command* command);
+  /// Drops a final command's row (RunnerOptions::keep_results off).
+  void forget_result(std::map<std::uint64_t, std::size_t>::iterator it);
   void on_stream(const transport::CommandStream& stream, std::vector<transport::Message>& messages);
   void deliver(const std::vector<transport::CommandReceiver::Delivered>& delivered,
                std::vector<transport::Message>& messages);

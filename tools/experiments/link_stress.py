@@ -6,7 +6,7 @@ in-process (simulated clock), one CSV row per run and a summary per scenario.
   tools/experiments/link_stress.py --link configs/links/acoustic_80bps.yaml --seeds 1 \
       --scenarios table_slide pick_and_place --max-time 7200
 
-Columns: scenario, seed, success, failure_reason, task_time_s, retransmissions, uplink_bytes,
+Columns: scenario, seed, success, failure_reason, task_time_s, retransmissions, uplink_bytes, stream_bytes,
 downlink_bytes, commands_sent, commands_executed, errors_detected, recoveries, statuses_inferred.
 Exit status 0 when every run succeeded, 1 otherwise (2: the runner itself failed).
 """
@@ -23,7 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 LIVE = ["table_slide", "corner_slide", "tumble", "push_with_block", "peg_in_hole", "pick_and_place",
         "push_along_wall"]
 FIELDS = ["scenario", "seed", "success", "failure_reason", "task_time_s", "retransmissions", "uplink_bytes",
-          "downlink_bytes", "commands_sent", "commands_executed", "errors_detected", "recoveries",
+          "stream_bytes", "downlink_bytes", "commands_sent", "commands_executed", "errors_detected", "recoveries",
           "statuses_inferred"]
 
 
@@ -85,9 +85,10 @@ def main():
         def mean(k):
             v = [r[k] for r in mine if r.get(k) is not None]
             return sum(v) / len(v) if v else float("nan")
+        ratio = [r["uplink_bytes"] / r["stream_bytes"] for r in mine if r.get("stream_bytes")]
         print(f"{s:16s} {len(ok):3d}/{len(mine):<3d} succeeded; mean task {mean('task_time_s'):8.1f} s, "
-              f"retransmissions {mean('retransmissions'):7.1f}, uplink {mean('uplink_bytes'):8.0f} B, "
-              f"downlink {mean('downlink_bytes'):8.0f} B")
+              f"retransmissions {mean('retransmissions'):7.1f}, uplink {mean('uplink_bytes'):8.0f} B "
+              f"(max {max(ratio) if ratio else float('nan'):.3f}x its streams), downlink {mean('downlink_bytes'):8.0f} B")
         for r in mine:
             if not r["success"]:
                 print(f"    seed {r['seed']}: {r.get('failure_reason')}")

@@ -44,6 +44,7 @@ workcell::RunnerOptions runner_options(const scenario::Scenario& s, const link::
   if (s.robot.initial_given) o.q0 = s.robot.q0;
   o.watchdog_s = rig.watchdog_s;
   o.execution_log = rig.execution_log;
+  o.keep_results = rig.keep_results;
   return o;
 }
 

@@ -33,6 +33,8 @@ struct RigOptions {
   double watchdog_s = 0.0;
   /// The workcell's execution log (workcell::RunnerOptions::execution_log; "": none).
   std::string execution_log;
+  /// The workcell keeps a result row per command (workcell::RunnerOptions::keep_results).
+  bool keep_results = true;
   /// Called with every stream the station submits (for --commands-out).
   std::function<void(const station::SentStream&)> on_stream;
   /// Paced: the simulated clock advances no faster than the wall clock, so that a person can

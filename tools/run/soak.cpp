@@ -60,6 +60,7 @@ SoakResult run_soak(const SoakOptions& o) {
   auto station = station::make_station(scenario, parsed.program, options);
   RigOptions rig_options;
   rig_options.seed = o.seed;
+  rig_options.keep_results = false;  // the execution log is the record, as in a serving workcell
   rig_options.execution_log =
       o.execution_log.empty() ? "/tmp/teleprog_soak_" + std::to_string(getpid()) + ".log" : o.execution_log;
   std::remove(rig_options.execution_log.c_str());

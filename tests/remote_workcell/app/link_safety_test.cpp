@@ -310,5 +310,20 @@ TEST(LinkSafety, ARestartedStationJoinsMidMissionAndNothingOfTheOldStationStillI
   }
 }
 
+TEST(LinkSafety, AWorkcellServingALongMissionKeepsNoRowOfAFinishedCommand) {
+  RunnerOptions o;
+  o.keep_results = false;
+  WorkcellRunner w(table_scenario(), puma(), o);
+  run_for(w, 0.2);
+  w.on_message(stream(1, 1, {"Move (<0, 0, 0.01>, 0)", "Move (<0, 0, 0.01>, 0)", "Move (<0, 0.1, 0>, 0)"}));
+  run_for(w, 1.5);
+  ASSERT_EQ(w.results().size(), 1u) << "the two short moves are done; the long one runs";
+  EXPECT_EQ(w.results()[0].seq, 3u);
+  EXPECT_EQ(w.results()[0].status, "started");
+  run_for(w, 4.0);
+  EXPECT_TRUE(w.results().empty());
+  EXPECT_TRUE(w.idle());
+}
+
 }  // namespace
 }  // namespace teleprog::workcell
