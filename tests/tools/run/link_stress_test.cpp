@@ -163,6 +163,56 @@ TEST(LinkStress, ARestartedStationJoinsMidTaskFromTheWorkcellsStateAndNothingRun
   std::remove(log.c_str());
 }
 
+/// corner_slide over earth_moon with outages aimed at what its recovery depends on. Its slide
+/// fails at the workcell at 8.5 s (a guard not met); the station learns of it 1.28 s later.
+supervisor::RunSummary corner_slide_with_outages(const std::string& name, const std::string& uplink_outages,
+                                              const std::string& downlink_outages,
+                                              std::vector<supervisor::RemoteError>& errors) {
+  const std::string path = TELEPROG_BINARY_DIR "/link_stress_" + name + ".yaml";
+  std::ofstream(path) << "name: " << name << "\nuplink:\n  delay_s: 1.28\n  bandwidth_bps: 2.0e6\n  outages: ["
+                      << uplink_outages << "]\ndownlink:\n  delay_s: 1.28\n  bandwidth_bps: 2.0e6\n  outages: ["
+                      << downlink_outages << "]\n";
+  const auto profile = link::load_profile(path);
+  const auto s = scenario::load_scenario(scenario_path("corner_slide"));
+  auto station = station::make_station(s, std::nullopt,
+                                       station::options_for("teleprogramming", profile, &dds::link_frame_size));
+  InProcessRig rig(s, profile, *station);
+  rig.run(900);
+  errors = rig.errors();
+  std::remove(path.c_str());
+  return station->summary();
+}
+
+TEST(LinkStress, ARecoveryWhoseFailureReportRequestAndAnswerAreLostStillFinishes) {
+  // The downlink is out while the slide fails: its failed status and its error report are lost,
+  // and the station infers the failure from the next WorkcellState and asks for the environment.
+  const std::string report_lost = "{start_s: 8.0, duration_s: 1.0}";
+  double first_task_s = 0;
+  struct Pattern {
+    const char* name;
+    std::string uplink, downlink;
+  };
+  for (const Pattern& p : {Pattern{"report_lost", "", report_lost},
+                           // ... the request is lost on its way up: asked again;
+                           Pattern{"request_lost", "{start_s: 10.0, duration_s: 1.5}", report_lost},
+                           // ... the answer is lost on its way down: asked again.
+                           Pattern{"answer_lost", "", report_lost + ", {start_s: 11.2, duration_s: 1.5}"}}) {
+    std::vector<supervisor::RemoteError> errors;
+    const supervisor::RunSummary summary = corner_slide_with_outages(p.name, p.uplink, p.downlink, errors);
+    EXPECT_TRUE(summary.success) << p.name << ": " << summary.failure_reason;
+    ASSERT_EQ(errors.size(), 1u) << p.name;
+    EXPECT_TRUE(errors[0].inferred) << p.name << ": the outage took the failed status";
+    EXPECT_EQ(summary.stats.recoveries, 1u) << p.name;
+    // A lost request or answer is asked again one environment timeout (~7 s here) later.
+    const double t_s = summary.task_time_s.value_or(0);
+    if (p.uplink.empty() && p.downlink == report_lost) {
+      first_task_s = t_s;
+    } else {
+      EXPECT_GT(t_s, first_task_s + 5.0) << p.name << ": the request went again";
+    }
+  }
+}
+
 TEST(LinkStress, FourHundredCommandsOverHeavyLossAndOutagesAreEachExecutedExactlyOnce) {
   SoakOptions o;
   o.commands = 400;  // `teleprog soak --commands 10000` for the long run
