@@ -223,15 +223,20 @@ void WorkcellRunner::emit(const interpreter::Output& out, std::vector<Message>& 
     if (c != commands_.end()) commands_.erase(c);
     log_status(status);  // before it leaves
     if (status.state == CommandStatus::State::kFailed) {
-      // Repeated until the station shows it knows (failure_repeat_s).
       halted_at_seq_ = std::max(halted_at_seq_, status.seq);
-      failure_ = Failure{status, time_s() + options_.failure_repeat_s, options_.failure_repeat_s};
+      // Repeated until the station shows it knows (failure_repeat_s); not the join's own stop,
+      // which no station has to recover from.
+      if (status.seq != join_stopped_seq_) {
+        failure_ = Failure{status, time_s() + options_.failure_repeat_s, options_.failure_repeat_s};
+      }
     }
     messages.emplace_back(std::move(status));
   }
   receiver_.hold(interpreter_.halted());
   for (auto alert : out.alerts) {
     alert.header = {options_.source, alert_seq_++, time_s()};
+    // The command a joining station stopped: said, not reported as an error to recover from.
+    if (alert.seq != 0 && alert.seq == join_stopped_seq_) alert.severity = transport::Alert::Severity::kWarning;
     // An error is a failure: it goes out as the error report the station's recovery reads
     // (session::ErrorReports takes only errors). A warning, such as the watchdog's link_lost,
     // stays small: on a slow downlink the site's poses would cost seconds for nothing.
@@ -536,7 +541,10 @@ void WorkcellRunner::join(const transport::OperatorControl& control, std::vector
     // (the running command fails), and whatever of hers is still in the link is held until the
     // new station's resume discards it.
     const std::string why = "a restarted station joined the mission: holding position until its resume";
-    if (running_primitive_) controller_->stop(why, controller_input());
+    if (running_primitive_) {
+      join_stopped_seq_ = interpreter_.executing_seq();
+      controller_->stop(why, controller_input());
+    }
     interpreter::Output out = interpreter_.abort(time_s(), observe());
     for (auto& d : out.statuses) d.reason = "discarded: " + why;
     out.alerts.push_back(alert(transport::Alert::Severity::kWarning, "station_joined", why));

@@ -177,6 +177,7 @@ class WorkcellRunner {
   std::uint64_t halted_at_seq_ = 0;  // the highest failed seq: resumes at or below it are stale
   std::uint64_t joined_incarnation_ = 0;  // the last station that joined (kResync's stream_id)
   bool join_pending_ = false;             // it joined and has not resumed yet
+  std::uint64_t join_stopped_seq_ = 0;    // the command a join stopped (its failure is no error)
   struct Failure {
     transport::CommandStatus status;
     double next_s;    // when it goes again

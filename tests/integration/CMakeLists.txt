@@ -21,8 +21,10 @@ set_tests_properties(distributed_and_in_process_runs_agree_on_task_time PROPERTI
 # DDS Security (issue 19 item 5): participants without credentials or with another CA's neither
 # read a command nor get one executed, and no command text is readable on the wire.
 tp_executable(dds_probe SOURCES dds_probe.cpp DEPS tp_dds tp_lang tp_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Its capture reads every packet on loopback: a namespace of its own (scripts/test runs the others
+# in a shared one), so that no other test's plaintext traffic is in it.
 add_test(NAME dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wire
-  COMMAND ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
+  COMMAND env TELEPROG_IN_NETNS=0 ${TP_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
           --bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --source ${PROJECT_SOURCE_DIR} --domains 24 25)
 set_tests_properties(dds_security_keeps_intruders_out_and_commands_unreadable_on_the_wire PROPERTIES
   LABELS integration TIMEOUT 300)

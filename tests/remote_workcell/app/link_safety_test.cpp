@@ -278,7 +278,11 @@ TEST(LinkSafety, ARestartedStationJoinsMidMissionAndNothingOfTheOldStationStillI
   ASSERT_NE(state, nullptr);
   EXPECT_EQ(state->ack_seq, 3u);
   EXPECT_TRUE(w.halted());
-  run_for(w, 0.5);
+  for (const auto& m : run_for(w, 0.5)) {
+    const auto* a = std::get_if<transport::Alert>(&m);
+    EXPECT_FALSE(a && a->severity == transport::Alert::Severity::kError)
+        << "the join's own stop is no error for the new station to recover from: " << a->code;
+  }
   EXPECT_EQ(w.results()[0].status, "failed") << "the running motion stopped where it was";
   EXPECT_EQ(w.results()[1].status, "discarded");
   EXPECT_EQ(w.results()[2].status, "discarded");
