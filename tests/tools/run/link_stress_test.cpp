@@ -2,7 +2,7 @@
 // duplication, reordering and outages; an 80 bit/s acoustic modem; a link that goes silent; a
 // workcell restarted mid-task; a station restarted mid-task that joins the mission; thousands of
 // commands. Short versions for CI; the long ones are
-// tools/experiments/link_stress.py and `teleprog soak` (docs/link_model.md, "Command transfer").
+// tools/experiments/link_stress.py and `teleprog soak` (docs/architecture.md, "Slow and lossy links").
 #include "common/link_profile/link_profile.h"
 #include "common/scenario/scenario.h"
 #include "idl/dds/dds_endpoint.h"
