@@ -372,13 +372,20 @@ transport::OperatorControl Supervisor::resume(double now_s) {
   return send_resume(now_s);
 }
 
-transport::OperatorControl Supervisor::send_resume(double now_s) {
-  sender_.resync(next_seq_);
+transport::OperatorControl Supervisor::send_control(transport::OperatorControl::Kind kind, std::uint64_t stream_id,
+                                                    std::uint64_t seq, double now_s) {
   transport::OperatorControl control;
   control.header = {config_.source, next_message_seq_++, now_s};
-  control.kind = transport::OperatorControl::Kind::kResume;
-  control.seq = next_seq_;
+  control.kind = kind;
+  control.stream_id = stream_id;
+  control.seq = seq;
   sender_.on_other_sent(count_uplink(control), now_s);
+  return control;
+}
+
+transport::OperatorControl Supervisor::send_resume(double now_s) {
+  sender_.resync(next_seq_);
+  const transport::OperatorControl control = send_control(transport::OperatorControl::Kind::kResume, 0, next_seq_, now_s);
   resume_ = control;
   resume_resend_s_ = now_s + sender_.rto_s();
   resume_backoffs_ = 0;
@@ -426,21 +433,11 @@ transport::OperatorControl Supervisor::abort(double now_s) {
   drop_unfinished_after(0, nullptr);
   sender_.clear_pending();
   resume_.reset();
-  transport::OperatorControl control;
-  control.header = {config_.source, next_message_seq_++, now_s};
-  control.kind = transport::OperatorControl::Kind::kAbort;
-  control.seq = next_seq_;
-  sender_.on_other_sent(count_uplink(control), now_s);
-  return control;
+  return send_control(transport::OperatorControl::Kind::kAbort, 0, next_seq_, now_s);
 }
 
 transport::OperatorControl Supervisor::join_request(std::uint64_t incarnation, double now_s) {
-  transport::OperatorControl control;
-  control.header = {config_.source, next_message_seq_++, now_s};
-  control.kind = transport::OperatorControl::Kind::kResync;
-  control.stream_id = incarnation;
-  sender_.on_other_sent(count_uplink(control), now_s);
-  return control;
+  return send_control(transport::OperatorControl::Kind::kResync, incarnation, 0, now_s);
 }
 
 transport::OperatorControl Supervisor::join(std::uint64_t workcell_ack_seq, double now_s) {

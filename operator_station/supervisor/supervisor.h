@@ -165,6 +165,9 @@ class Supervisor {
   bool resume_unconfirmed() const;
   void resend_resume_if_due(double now_s);
   void send_resume_copy(double now_s);
+  /// A control message, counted as sent on the uplink now.
+  transport::OperatorControl send_control(transport::OperatorControl::Kind kind, std::uint64_t stream_id,
+                                          std::uint64_t seq, double now_s);
   /// A resume at next_seq_, sent now and kept for resends.
   transport::OperatorControl send_resume(double now_s);
   void heartbeat(std::vector<transport::Message>& out, double now_s);

@@ -267,5 +267,26 @@ TEST(Supervisor, ALostResumeIsResentOnItsOwnTimerUntilACommandAfterItIsAcknowled
   EXPECT_EQ(sup.stats().recoveries, 1u);
 }
 
+TEST(Supervisor, AJoiningStationNumbersAboveTheWorkcellsAckAndSendsTheArgumentsOnlyOnce) {
+  Supervisor sup({});
+  const transport::OperatorControl ask = sup.join_request(7, 0.0);
+  EXPECT_EQ(ask.kind, transport::OperatorControl::Kind::kResync);
+  EXPECT_EQ(ask.stream_id, 7u) << "the incarnation";
+  const transport::OperatorControl resume = sup.join(20, 1.0);
+  EXPECT_EQ(resume.kind, transport::OperatorControl::Kind::kResume);
+  EXPECT_EQ(resume.seq, std::uint64_t{1} << 32);
+  EXPECT_GT(sup.stats().uplink_bytes, 0u) << "both controls counted";
+  sup.submit(slide_stream(), 1.0);
+  const auto sent = streams(sup.step(1.0));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].first_seq, std::uint64_t{1} << 32);
+  EXPECT_EQ(sent[0].commands[2].op, "Slide");
+  EXPECT_EQ(sent[0].commands[2].args.size(), 1u) << "the wire copy has the arguments";
+  // The tracked command keeps what the report and the display read; the sender keeps the rest.
+  EXPECT_EQ(sup.commands()[2].command.op, lang::Op::kSlide);
+  EXPECT_TRUE(sup.commands()[2].command.args.empty());
+  EXPECT_THROW(sup.join(20, 2.0), std::logic_error) << "too late once commands were submitted";
+}
+
 }  // namespace
 }  // namespace teleprog::supervisor

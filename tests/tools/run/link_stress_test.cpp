@@ -83,6 +83,19 @@ TEST(LinkStress, AWorkcellThatLosesTheLinkHoldsAndTheLiveSessionRecoversAfterThe
   std::remove(path.c_str());
 }
 
+/// By the workcell's execution log at `log`: no command ran twice, and every command `station`
+/// counts as done was done there. Returns the replay.
+workcell::ExecutionReplay expect_done_once_by_the_log(const std::string& log, const station::Station& station) {
+  const workcell::ExecutionReplay replay = workcell::replay_execution_log(log);
+  for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
+  for (const auto& c : station.commands()) {
+    if (c.state != supervisor::CommandState::kDone) continue;
+    EXPECT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
+    if (replay.commands.count(c.seq) == 1) EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
+  }
+  return replay;
+}
+
 TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesNoneTwice) {
   const std::string log = TELEPROG_BINARY_DIR "/link_stress_restart.log";
   std::remove(log.c_str());
@@ -104,15 +117,7 @@ TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesN
   EXPECT_TRUE(station->summary().success) << station->summary().failure_reason;
   ASSERT_EQ(rig.errors().size(), 1u) << "the restart interrupted a command";
   EXPECT_NE(rig.errors()[0].reason.find("restart"), std::string::npos) << rig.errors()[0].reason;
-  const workcell::ExecutionReplay replay = workcell::replay_execution_log(log);
-  EXPECT_EQ(replay.boots, 2);
-  for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
-  // Every command the station counts as done was done at the workcell, once.
-  for (const auto& c : station->commands()) {
-    if (c.state != supervisor::CommandState::kDone) continue;
-    ASSERT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
-    EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
-  }
+  EXPECT_EQ(expect_done_once_by_the_log(log, *station).boots, 2);
   std::remove(log.c_str());
 }
 
@@ -151,14 +156,10 @@ TEST(LinkStress, ARestartedStationJoinsMidTaskFromTheWorkcellsStateAndNothingRun
   EXPECT_TRUE(second->summary().success) << second->summary().failure_reason;
   // Where the plan puts the flange, as closely as a run without the restart (3.6 mm there).
   EXPECT_LT(rig.report().final_pose_error_m.value_or(1.0), 0.01);
-  const workcell::ExecutionReplay replay = workcell::replay_execution_log(log);
-  for (const auto& [seq, n] : replay.executions) EXPECT_EQ(n, 1) << "seq " << seq;
+  expect_done_once_by_the_log(log, *second);
   ASSERT_FALSE(second->commands().empty());
   for (const auto& c : second->commands()) {
     EXPECT_GE(c.seq, std::uint64_t{1} << 32) << "numbered above anything the first station sent";
-    if (c.state != supervisor::CommandState::kDone) continue;
-    ASSERT_EQ(replay.commands.count(c.seq), 1u) << c.seq;
-    EXPECT_EQ(replay.commands.at(c.seq).final_event, 'D') << c.seq;
   }
   std::remove(log.c_str());
 }
