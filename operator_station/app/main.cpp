@@ -174,7 +174,12 @@ std::optional<std::vector<tp::transport::Message>> wait_for_link(tp::dds::DdsEnd
   return std::nullopt;
 }
 
-void print_commands(const std::vector<tp::supervisor::TrackedCommand>& commands) {
+void print_commands(const std::vector<tp::supervisor::TrackedCommand>& commands,
+                    const tp::supervisor::FoldedHistory& folded) {
+  if (folded.commands > 0) {
+    std::printf("(%llu earlier commands, through seq %llu, all final: folded)\n",
+                static_cast<unsigned long long>(folded.commands), static_cast<unsigned long long>(folded.through_seq));
+  }
   for (const auto& c : commands) {
     std::printf("seq %3llu stream %2llu  %-9s %-14s %s\n", static_cast<unsigned long long>(c.seq),
                 static_cast<unsigned long long>(c.stream_id), tp::supervisor::state_name(c.state), c.termination.c_str(),
@@ -225,7 +230,7 @@ int run_station(tp::dds::DdsEndpoint& endpoint, const tp::time::Clock& clock, tp
     if (auto error = station.take_error()) print_error(*error);
     std::this_thread::sleep_for(kTickPause);
   }
-  print_commands(station.commands());
+  print_commands(station.commands(), station.folded());
   tp::station::RunReport report;
   report.scenario = s.scenario_path;
   report.program = in.program ? s.program_path : "(live: plan of " + s.scenario_path + ")";

@@ -55,6 +55,7 @@ class ProgramSession {
   std::optional<supervisor::RemoteError> take_error() { return supervisor_.take_error(); }
   supervisor::RunSummary summary() const;
   const std::vector<supervisor::TrackedCommand>& commands() const { return supervisor_.commands(); }
+  const supervisor::FoldedHistory& folded() const { return supervisor_.folded(); }
 
   /// Operator time of one command (0 for the non-motion constructs).
   double operator_time_s(const lang::Command& command) const;

@@ -23,6 +23,7 @@ class ProgramStation final : public Station {
   std::optional<double> next_event_s(double now_s) const override { return session_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return session_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
+  const supervisor::FoldedHistory& folded() const override { return session_.folded(); }
   std::vector<SentStream> take_streams() override { return session_.take_streams(); }
   std::optional<supervisor::RemoteError> take_error() override { return session_.take_error(); }
 
@@ -121,6 +122,7 @@ StationOptions options_for(const std::string& policy, const std::optional<link::
                            std::function<std::size_t(const transport::Message&)> wire_size) {
   StationOptions o;
   o.supervisor.policy = supervisor::policy_from_name(policy);
+  o.supervisor.history_limit = kHistoryLimit;
   if (link) {
     const double round_trip_s = link->uplink.delay_s + link->downlink.delay_s;
     o.supervisor.retransmit_timeout_s = supervisor::retransmit_timeout_for(round_trip_s);

@@ -30,6 +30,10 @@ namespace teleprog::station {
 
 /// A generous size of a workcell error report on the link (a score of objects) [bytes].
 inline constexpr std::size_t kErrorReportBytes = 2048;
+/// The newest commands a station keeps whole (supervisor::SupervisorConfig::history_limit): a
+/// display's timeline of the last hour or more; older final ones are summed, so that a mission
+/// of any length keeps a bounded record.
+inline constexpr std::size_t kHistoryLimit = 4096;
 
 struct StationOptions {
   supervisor::SupervisorConfig supervisor;
@@ -69,6 +73,8 @@ class Station {
   virtual std::optional<double> next_event_s(double now_s) const = 0;
   virtual supervisor::RunSummary summary() const = 0;
   virtual const std::vector<supervisor::TrackedCommand>& commands() const = 0;
+  /// What is left of the commands folded out of commands() (SupervisorConfig::history_limit).
+  virtual const supervisor::FoldedHistory& folded() const = 0;
   /// The streams submitted since the last call (for --commands-out).
   virtual std::vector<SentStream> take_streams() = 0;
   /// A remote error taken since the last call (once each).
@@ -97,6 +103,7 @@ class LiveStation final : public Station {
   std::optional<double> next_event_s(double now_s) const override { return session_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return session_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return session_.commands(); }
+  const supervisor::FoldedHistory& folded() const override { return session_.folded(); }
   std::vector<SentStream> take_streams() override;
   std::optional<supervisor::RemoteError> take_error() override;
   const session::StationSession* live() const override { return &session_; }

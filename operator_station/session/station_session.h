@@ -162,6 +162,8 @@ class StationSession {
   const world::Scene& model() const { return site_.model(); }
   /// Every command the supervisor tracks, in seq order.
   const std::vector<supervisor::TrackedCommand>& commands() const { return supervisor_.commands(); }
+  /// What is left of the commands folded out of commands().
+  const supervisor::FoldedHistory& folded() const { return supervisor_.folded(); }
 
  private:
   void begin_call();

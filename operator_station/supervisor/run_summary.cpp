@@ -10,8 +10,10 @@ RunSummary summarize(const Supervisor& supervisor, const RunEnd& end) {
   s.operator_time_s = end.operator_time_s;
   s.stats = supervisor.stats();
   const auto& commands = supervisor.commands();
-  bool all_done = end.finished && !end.failure && !supervisor.halted() && !commands.empty();
-  double last = -1;
+  // Folded commands were done, or dropped before a resume (Supervisor::fold_history).
+  const FoldedHistory& folded = supervisor.folded();
+  bool all_done = end.finished && !end.failure && !supervisor.halted() && (!commands.empty() || folded.commands > 0);
+  double last = folded.last_finished_s;
   for (const auto& c : commands) {
     if (c.seq < end.recovered_below_seq) {
       all_done = all_done && is_final(c.state);

@@ -211,6 +211,7 @@ std::vector<transport::Message> Supervisor::step(double now_s) {
   }
   heartbeat(out, now_s);
   stats_.retransmissions = sender_.retransmissions();
+  fold_history();
   return out;
 }
 
@@ -260,15 +261,9 @@ void Supervisor::on_state(const transport::WorkcellState& state, double now_s) {
     if (c.seq > state.last_done_seq) break;
     if (c.state == CommandState::kSent || c.state == CommandState::kAccepted ||
         c.state == CommandState::kStarted) {
-      c.state = CommandState::kDone;
-      c.finished_s = now_s;
       c.termination = "inferred from workcell state (status lost)";
-      ++stats_.commands_executed;
       ++stats_.statuses_inferred;
-      if (c.seq > last_done_seq_) {
-        last_done_seq_ = c.seq;
-        last_done_s_ = now_s;
-      }
+      count_done(c, now_s);
     }
   }
   sender_.on_ack(std::min(state.last_done_seq, sender_.next_seq() - 1), now_s);
@@ -329,15 +324,9 @@ void Supervisor::on_message(const transport::Message& message, double now_s) {
       c->started_s = now_s;
       break;
     case CommandStatus::State::kDone:
-      c->state = CommandState::kDone;
-      c->finished_s = now_s;
       c->termination = status->termination;
       c->achieved_pose = status->achieved_pose;
-      ++stats_.commands_executed;
-      if (c->seq > last_done_seq_) {
-        last_done_seq_ = c->seq;
-        last_done_s_ = now_s;
-      }
+      count_done(*c, now_s);
       if (recovering_) {
         ++stats_.recoveries;
         recovering_ = false;
@@ -383,8 +372,47 @@ transport::OperatorControl Supervisor::send_control(transport::OperatorControl::
   return control;
 }
 
+void Supervisor::count_done(TrackedCommand& c, double now_s) {
+  c.state = CommandState::kDone;
+  c.finished_s = now_s;
+  ++stats_.commands_executed;
+  if (c.started_s >= 0) {
+    done_time_s_ += c.finished_s - c.started_s;
+    ++done_timed_;
+  }
+  if (c.seq > last_done_seq_) {
+    last_done_seq_ = c.seq;
+    last_done_s_ = now_s;
+  }
+}
+
+void Supervisor::fold_history() {
+  const std::size_t limit = config_.history_limit;
+  if (limit == 0 || commands_.size() < 2 * limit) return;
+  std::size_t n = 0;
+  for (; n + limit < commands_.size() && n < next_unsent_; ++n) {
+    const TrackedCommand& c = commands_[n];
+    const bool recovered = c.seq < resumed_at_seq_;  // failed or dropped, and resumed after
+    if (!is_final(c.state) || !(c.state == CommandState::kDone || recovered)) break;
+    ++folded_.commands;
+    folded_.through_seq = c.seq;
+    folded_.last_finished_s = std::max(folded_.last_finished_s, c.finished_s);
+    if (!is_elementary_motion(c.command.op)) continue;
+    const bool failed = c.state == CommandState::kFailed;
+    folded_.motions_failed += failed ? 1 : 0;
+    folded_.motions_done += c.state == CommandState::kDone ? 1 : 0;
+    if ((failed || c.state == CommandState::kDone) && c.started_s >= 0 && c.finished_s >= c.started_s) {
+      folded_.motion_time_s += c.finished_s - c.started_s;
+      ++folded_.motions_timed;
+    }
+  }
+  commands_.erase(commands_.begin(), commands_.begin() + static_cast<std::ptrdiff_t>(n));
+  next_unsent_ -= n;
+}
+
 transport::OperatorControl Supervisor::send_resume(double now_s) {
   sender_.resync(next_seq_);
+  resumed_at_seq_ = next_seq_;
   const transport::OperatorControl control = send_control(transport::OperatorControl::Kind::kResume, 0, next_seq_, now_s);
   resume_ = control;
   resume_resend_s_ = now_s + sender_.rto_s();
@@ -453,15 +481,7 @@ bool Supervisor::idle() const {
 
 SupervisorStats Supervisor::stats() const {
   SupervisorStats s = stats_;
-  double total = 0;
-  std::uint64_t timed = 0;
-  for (const auto& c : commands_) {
-    if (c.state == CommandState::kDone && c.started_s >= 0) {
-      total += c.finished_s - c.started_s;
-      ++timed;
-    }
-  }
-  s.mean_command_duration_s = timed > 0 ? total / static_cast<double>(timed) : 0.0;
+  s.mean_command_duration_s = done_timed_ > 0 ? done_time_s_ / static_cast<double>(done_timed_) : 0.0;
   s.mean_commands_between_errors =
       static_cast<double>(s.commands_executed) / static_cast<double>(std::max<std::uint64_t>(1, s.errors_detected));
   return s;

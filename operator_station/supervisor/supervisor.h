@@ -67,6 +67,18 @@ struct RemoteError {
   bool inferred = false;                 ///< learned from a WorkcellState (status and alert lost)
 };
 
+/// What the supervisor keeps of the commands it folded out of its history
+/// (SupervisorConfig::history_limit): final commands from the front, summed.
+struct FoldedHistory {
+  std::uint64_t commands = 0;     ///< folded
+  std::uint64_t through_seq = 0;  ///< the last folded seq (0: none)
+  double last_finished_s = -1;    ///< the latest finish among them (-1: none)
+  /// The elementary motions among them (is_elementary_motion): done, failed, and the summed
+  /// started -> finished time of those of them with both.
+  std::uint64_t motions_done = 0, motions_failed = 0, motions_timed = 0;
+  double motion_time_s = 0;
+};
+
 struct SupervisorConfig {
   Policy policy = Policy::kTeleprogramming;
   /// The first retransmit timeout, before a round trip was measured [s] (retransmit_timeout_for);
@@ -82,6 +94,10 @@ struct SupervisorConfig {
   /// A ping goes up after this long without any other message [s], so that the workcell's
   /// link-loss watchdog (RunnerOptions::watchdog_s, well above it) hears the station. 0: none.
   double heartbeat_s = 0.0;
+  /// Keep at least this many of the newest commands in commands(); once twice as many are kept,
+  /// the final ones before them (done, or dropped before a resume) are folded into folded(), so
+  /// that a mission of any length keeps a bounded record. 0: keep every command.
+  std::size_t history_limit = 0;
 };
 
 struct SupervisorStats {
@@ -146,7 +162,10 @@ class Supervisor {
   /// seq of the last command confirmed done (0: none); its achieved pose is the remote's state.
   std::uint64_t last_done_seq() const { return last_done_seq_; }
   double last_done_s() const { return last_done_s_; }
+  /// The commands kept (SupervisorConfig::history_limit), in seq order.
   const std::vector<TrackedCommand>& commands() const { return commands_; }
+  /// What is left of the commands folded out of commands().
+  const FoldedHistory& folded() const { return folded_; }
   const TrackedCommand* find(std::uint64_t seq) const;
   SupervisorStats stats() const;
   const SupervisorConfig& config() const { return config_; }
@@ -175,6 +194,10 @@ class Supervisor {
   void on_failure(const transport::CommandStatus& status, double now_s);
   void on_state(const transport::WorkcellState& state, double now_s);
   void drop_unfinished_after(std::uint64_t seq, std::vector<std::uint64_t>* dropped);
+  /// A command became done at finished_s (the counters the report reads).
+  void count_done(TrackedCommand& c, double now_s);
+  /// Folds the final commands before the newest history_limit once twice as many are kept.
+  void fold_history();
 
   SupervisorConfig config_;
   transport::CommandSender sender_;
@@ -195,6 +218,10 @@ class Supervisor {
   double last_sent_s_ = -1;  // when the last uplink message went (the heartbeat)
   std::optional<RemoteError> pending_error_;
   SupervisorStats stats_;
+  double done_time_s_ = 0;          // summed started -> done times of the done commands
+  std::uint64_t done_timed_ = 0;    // how many of them had both
+  std::uint64_t resumed_at_seq_ = 0;  // the last resume's seq: what failed before it is recovered
+  FoldedHistory folded_;
 };
 
 /// The first retransmit timeout for a link of round trip `round_trip_s` [s], before any round trip

@@ -66,7 +66,7 @@ RunOutcome in_process(const RunOptions& o, const scenario::Scenario& scenario,
   }
   RunOutcome outcome;
   outcome.report = rig.report();
-  outcome.motions = count_motions(station->commands());
+  outcome.motions = count_motions(station->commands(), station->folded());
   outcome.faults_injected = rig.workcell().faults().injected();
   outcome.jumped_steps = rig.jumped_steps();
   return outcome;
@@ -156,10 +156,13 @@ std::optional<std::string> program_path_of(const std::string& program, const sce
 
 }  // namespace
 
-MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands) {
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands,
+                           const supervisor::FoldedHistory& folded) {
   MotionCounts m;
-  double total_s = 0;
-  std::uint64_t timed = 0;
+  m.done = folded.motions_done;
+  m.failed = folded.motions_failed;
+  double total_s = folded.motion_time_s;
+  std::uint64_t timed = folded.motions_timed;
   for (const auto& c : commands) {
     if (!supervisor::is_elementary_motion(c.command.op)) continue;
     const bool failed = c.state == supervisor::CommandState::kFailed;

@@ -85,7 +85,8 @@ struct MotionCounts {
   /// failure runs its motion to the end).
   double mean_s = 0;
 };
-MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands);
+MotionCounts count_motions(const std::vector<supervisor::TrackedCommand>& commands,
+                           const supervisor::FoldedHistory& folded = {});
 
 /// A run's report and what the experiments measure beyond it (in-process only).
 struct RunOutcome {

@@ -29,9 +29,7 @@ std::size_t rss_kb() {
 }
 
 std::size_t done_at_station(const station::Station& s) {
-  std::size_t n = 0;
-  for (const auto& c : s.commands()) n += c.state == supervisor::CommandState::kDone ? 1 : 0;
-  return n;
+  return s.summary().stats.commands_executed;
 }
 
 }  // namespace

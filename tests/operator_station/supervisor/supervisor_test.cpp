@@ -1,4 +1,5 @@
 #include "operator_station/supervisor/supervisor.h"
+#include "operator_station/supervisor/run_summary.h"
 
 #include "common/lang/parser.h"
 #include "common/lang/wire.h"
@@ -286,6 +287,29 @@ TEST(Supervisor, AJoiningStationNumbersAboveTheWorkcellsAckAndSendsTheArgumentsO
   EXPECT_EQ(sup.commands()[2].command.op, lang::Op::kSlide);
   EXPECT_TRUE(sup.commands()[2].command.args.empty());
   EXPECT_THROW(sup.join(20, 2.0), std::logic_error) << "too late once commands were submitted";
+}
+
+TEST(Supervisor, AMissionOfAnyLengthKeepsABoundedHistoryAndFoldsTheRestIntoItsCounts) {
+  SupervisorConfig c;
+  c.history_limit = 10;
+  Supervisor sup(c);
+  for (int k = 0; k < 100; ++k) {  // 300 commands, each stream done a second after it went
+    sup.submit(slide_stream(), k);
+    sup.step(k);
+    const std::uint64_t last = 3 * static_cast<std::uint64_t>(k) + 3;
+    sup.on_message(status(last - 2, CommandStatus::State::kStarted, last), k + 0.5);
+    for (std::uint64_t seq = last - 2; seq <= last; ++seq) sup.on_message(status(seq, CommandStatus::State::kDone, last), k + 1.0);
+    EXPECT_LE(sup.commands().size(), 2 * c.history_limit + 3);
+  }
+  EXPECT_EQ(sup.folded().commands + sup.commands().size(), 300u);
+  EXPECT_EQ(sup.folded().through_seq + 1, sup.commands().front().seq);
+  EXPECT_EQ(sup.stats().commands_executed, 300u) << "the counters count the folded commands";
+  EXPECT_GT(sup.folded().motions_done, 0u);
+  EXPECT_TRUE(sup.idle());
+  RunEnd end;
+  end.finished = true;
+  EXPECT_TRUE(summarize(sup, end).success);
+  EXPECT_DOUBLE_EQ(summarize(sup, end).last_confirmation_s, 100.0);
 }
 
 }  // namespace

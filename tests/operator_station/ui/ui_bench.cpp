@@ -47,6 +47,7 @@ class TimedStation final : public station::Station {
   std::optional<double> next_event_s(double now_s) const override { return inner_.next_event_s(now_s); }
   supervisor::RunSummary summary() const override { return inner_.summary(); }
   const std::vector<supervisor::TrackedCommand>& commands() const override { return inner_.commands(); }
+  const supervisor::FoldedHistory& folded() const override { return inner_.folded(); }
   std::vector<station::SentStream> take_streams() override { return inner_.take_streams(); }
   std::optional<supervisor::RemoteError> take_error() override { return inner_.take_error(); }
   const session::StationSession* live() const override { return inner_.live(); }

@@ -14,6 +14,7 @@
 #include "tools/run/soak.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -212,6 +213,34 @@ TEST(LinkStress, ARecoveryWhoseFailureReportRequestAndAnswerAreLostStillFinishes
       EXPECT_GT(t_s, first_task_s + 5.0) << p.name << ": the request went again";
     }
   }
+}
+
+/// corner_slide over lossy_outage (seed 1: a recovery, statuses inferred, resends) with the
+/// station keeping `history_limit` commands (0: all): its report without the wall time, and its
+/// motion counts.
+std::pair<nlohmann::json, MotionCounts> corner_slide_keeping(std::size_t history_limit) {
+  const auto profile = link::load_profile(link_path("lossy_outage"));
+  const auto s = scenario::load_scenario(scenario_path("corner_slide"));
+  auto o = station::options_for("teleprogramming", profile, &dds::link_frame_size);
+  o.supervisor.history_limit = history_limit;
+  auto station = station::make_station(s, std::nullopt, o);
+  InProcessRig rig(s, profile, *station);
+  rig.run(3600);
+  if (history_limit > 0) EXPECT_GT(station->folded().commands, 0u) << "it did fold";
+  nlohmann::json j = nlohmann::json::parse(station::to_json(rig.report()));
+  j.erase("wall_time_s");
+  return {j, count_motions(station->commands(), station->folded())};
+}
+
+TEST(LinkStress, AStationThatFoldsItsHistoryReportsExactlyWhatOneThatKeepsItAllDoes) {
+  const auto [kept, kept_motions] = corner_slide_keeping(0);
+  const auto [folded, folded_motions] = corner_slide_keeping(3);
+  EXPECT_TRUE(kept.at("success").get<bool>());
+  EXPECT_GT(kept.at("recoveries").get<int>(), 0) << "the folding crosses a recovery";
+  EXPECT_EQ(folded.dump(1), kept.dump(1));
+  EXPECT_EQ(folded_motions.done, kept_motions.done);
+  EXPECT_EQ(folded_motions.failed, kept_motions.failed);
+  EXPECT_DOUBLE_EQ(folded_motions.mean_s, kept_motions.mean_s);
 }
 
 TEST(LinkStress, FourHundredCommandsOverHeavyLossAndOutagesAreEachExecutedExactlyOnce) {
