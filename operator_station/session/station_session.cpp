@@ -192,7 +192,11 @@ const SessionOutput& StationSession::poll(double now_s) {
     apply_staged_poses();  // before the operator observes the world for the cycle
   } else {
     // A cycle due now sends after it (step()), so that its streams leave in this call's order.
-    for (auto& m : supervisor_.step(now_s)) out.push_back(std::move(m));
+    // After a numbering conflict nothing goes up again, not even a resend: the workcell would
+    // take this station's seqs for another's.
+    if (!numbering_conflict_) {
+      for (auto& m : supervisor_.step(now_s)) out.push_back(std::move(m));
+    }
   }
   refresh();
   return out_;
@@ -455,6 +459,7 @@ void StationSession::check_numbering(const transport::WorkcellState& state, doub
              "): another station's mission is in progress; this station stops (restart it to join)";
   log::error("{}", *failure_);
   phase_ = Phase::kFailed;
+  numbering_conflict_ = true;
 }
 
 bool StationSession::join_answered() const {

@@ -218,6 +218,7 @@ class StationSession {
   int recoveries_ = 0;
   double join_deadline_s_ = -1;                          // when to (re)send the join request
   bool joined_ = false;
+  bool numbering_conflict_ = false;  // too late to join: this station sends nothing more
   std::optional<transport::EnvironmentUpdate> join_answer_;  // the workcell's "resync" answer
   std::optional<transport::WorkcellState> join_state_;   // the newest state while joining
   std::uint64_t recovered_below_seq_ = 0;  // commands with seq < this may be failed or dropped

@@ -409,6 +409,7 @@ TEST(StationSession, AStationThatSubmittedAlreadyFailsAtOnceWhenTheWorkcellAckno
   EXPECT_NE(out.failure.find("another station's mission"), std::string::npos) << out.failure;
   EXPECT_TRUE(out.uplink.empty()) << "nothing more goes up";
   EXPECT_TRUE(b.session.done());
+  EXPECT_TRUE(b.session.poll(b.now_s + 60.0).uplink.empty()) << "not even a resend of what it sent";
 }
 
 TEST(StationSession, AStationThatFindsAFreshWorkcellStartsAtSeqOneWithoutJoining) {
