@@ -84,7 +84,7 @@ std::vector<SentStream> ProgramSession::take_streams() {
 
 void ProgramSession::receive(const transport::Message& message, double now_s) {
   const auto* state = std::get_if<transport::WorkcellState>(&message);
-  if (state && state->ack_seq >= supervisor_.next_seq() && !refusal_) {
+  if (state && supervisor_.numbered_elsewhere(*state) && !refusal_) {
     // The workcell acknowledged a seq this program never gave: another station's mission. A
     // written program starts a mission; it cannot take over one in progress (a live session
     // joins it: it takes its model from the workcell), and its seqs would be taken for the

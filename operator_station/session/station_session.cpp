@@ -445,8 +445,7 @@ void StationSession::resume_after_recovery(double now_s, int step) {
 }
 
 void StationSession::check_numbering(const transport::WorkcellState& state, double now_s) {
-  // The workcell acknowledged a seq this station never gave: another station's mission.
-  if (state.ack_seq < supervisor_.next_seq() || phase_ == Phase::kJoining || failure_) return;
+  if (!supervisor_.numbered_elsewhere(state) || phase_ == Phase::kJoining || failure_) return;
   if (phase_ == Phase::kRunning && supervisor_.commands().empty()) {
     log::info("the workcell is mid-mission (it acknowledged seq {}): joining it", state.ack_seq);
     phase_ = Phase::kJoining;

@@ -156,6 +156,9 @@ class Supervisor {
   transport::OperatorControl join(std::uint64_t workcell_ack_seq, double now_s);
   /// The seq the next submitted command gets.
   std::uint64_t next_seq() const { return next_seq_; }
+  /// The workcell acknowledged a seq this supervisor never gave (WorkcellState::ack_seq): the
+  /// mission in progress is another station's.
+  bool numbered_elsewhere(const transport::WorkcellState& state) const { return state.ack_seq >= next_seq_; }
 
   /// Every command submitted has a final state.
   bool idle() const;

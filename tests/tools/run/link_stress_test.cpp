@@ -97,16 +97,36 @@ workcell::ExecutionReplay expect_done_once_by_the_log(const std::string& log, co
   return replay;
 }
 
+/// table_slide over earth_moon with the workcell's execution log in the build tree (removed
+/// before and after): the set-up of the restart tests.
+struct LoggedTableSlide {
+  explicit LoggedTableSlide(const std::string& log_name)
+      : log(std::string(TELEPROG_BINARY_DIR "/") + log_name),
+        profile(link::load_profile(link_path("earth_moon"))),
+        scenario(scenario::load_scenario(scenario_path("table_slide"))) {
+    std::remove(log.c_str());
+  }
+  ~LoggedTableSlide() { std::remove(log.c_str()); }
+  /// A live station of the scenario's plan with `incarnation` (session::SessionConfig).
+  std::unique_ptr<station::Station> station(std::uint64_t incarnation = 1) const {
+    auto o = station::options_for("teleprogramming", profile, &dds::link_frame_size);
+    o.incarnation = incarnation;
+    return station::make_station(scenario, std::nullopt, o);
+  }
+  RigOptions rig_options() const {
+    RigOptions o;
+    o.execution_log = log;
+    return o;
+  }
+  std::string log;
+  link::LinkProfile profile;
+  scenario::Scenario scenario;
+};
+
 TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesNoneTwice) {
-  const std::string log = TELEPROG_BINARY_DIR "/link_stress_restart.log";
-  std::remove(log.c_str());
-  const auto profile = link::load_profile(link_path("earth_moon"));
-  const auto s = scenario::load_scenario(scenario_path("table_slide"));
-  auto station = station::make_station(s, std::nullopt,
-                                       station::options_for("teleprogramming", profile, &dds::link_frame_size));
-  RigOptions rig_options;
-  rig_options.execution_log = log;
-  InProcessRig rig(s, profile, *station, rig_options);
+  const LoggedTableSlide t("link_stress_restart.log");
+  auto station = t.station();
+  InProcessRig rig(t.scenario, t.profile, *station, t.rig_options());
   // At 7 s the slide along the table is executing: the restart interrupts it, the station rolls
   // back and restarts the slide. (At 6 s it interrupts the first guarded Move, which covers both
   // the plan's move_to and its approach; the restarted arm is back at the start pose and the
@@ -118,28 +138,19 @@ TEST(LinkStress, AWorkcellRestartedMidTaskLosesNoAcknowledgedCommandAndExecutesN
   EXPECT_TRUE(station->summary().success) << station->summary().failure_reason;
   ASSERT_EQ(rig.errors().size(), 1u) << "the restart interrupted a command";
   EXPECT_NE(rig.errors()[0].reason.find("restart"), std::string::npos) << rig.errors()[0].reason;
-  EXPECT_EQ(expect_done_once_by_the_log(log, *station).boots, 2);
-  std::remove(log.c_str());
+  EXPECT_EQ(expect_done_once_by_the_log(t.log, *station).boots, 2);
 }
 
 TEST(LinkStress, ARestartedStationJoinsMidTaskFromTheWorkcellsStateAndNothingRunsTwice) {
-  const std::string log = TELEPROG_BINARY_DIR "/link_stress_station_restart.log";
-  std::remove(log.c_str());
-  const auto profile = link::load_profile(link_path("earth_moon"));
-  const auto s = scenario::load_scenario(scenario_path("table_slide"));
-  auto first = station::make_station(s, std::nullopt,
-                                     station::options_for("teleprogramming", profile, &dds::link_frame_size));
-  RigOptions rig_options;
-  rig_options.execution_log = log;
-  InProcessRig rig(s, profile, *first, rig_options);
+  const LoggedTableSlide t("link_stress_station_restart.log");
+  auto first = t.station();
+  InProcessRig rig(t.scenario, t.profile, *first, t.rig_options());
   // At 7 s the workcell has the whole task: the join stops the lift-off under way. (Joined where
   // the slide left the tool on the table, the plan, run again from its first step, a free
   // move_to, stays frozen in the contact: a scripted plan starts in free space; see the note.)
   ASSERT_FALSE(rig.run(7.0)) << "mid-task";
   // The station process restarts: a new one with a higher incarnation, the same scenario's plan.
-  auto o = station::options_for("teleprogramming", profile, &dds::link_frame_size);
-  o.incarnation = 2;
-  auto second = station::make_station(s, std::nullopt, o);
+  auto second = t.station(2);
   rig.replace_station(*second);
   const session::StationSession& session = *second->live();
   bool joining = false;
@@ -157,12 +168,11 @@ TEST(LinkStress, ARestartedStationJoinsMidTaskFromTheWorkcellsStateAndNothingRun
   EXPECT_TRUE(second->summary().success) << second->summary().failure_reason;
   // Where the plan puts the flange, as closely as a run without the restart (3.6 mm there).
   EXPECT_LT(rig.report().final_pose_error_m.value_or(1.0), 0.01);
-  expect_done_once_by_the_log(log, *second);
+  expect_done_once_by_the_log(t.log, *second);
   ASSERT_FALSE(second->commands().empty());
   for (const auto& c : second->commands()) {
     EXPECT_GE(c.seq, std::uint64_t{1} << 32) << "numbered above anything the first station sent";
   }
-  std::remove(log.c_str());
 }
 
 /// corner_slide over earth_moon with outages aimed at what its recovery depends on. Its slide
